@@ -1,0 +1,1 @@
+"""Plain functions that wire models and systems into Drake Diagrams."""

@@ -1,0 +1,50 @@
+"""Reading the plant's contact results as a locomotion researcher needs them.
+
+Contacts are classified by collision geometry, not body: the foot sphere and
+the shank capsule share the shank body, and only the sphere may touch the
+ground. Handles point contact and hydroelastic contact surfaces.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from diagrams.plant_setup import RobotIndices
+
+
+@dataclass(frozen=True)
+class ContactSummary:
+    foot_ground: frozenset  # foot geometry ids touching something that is not the robot
+    non_foot_ground: int  # robot geometries other than feet touching the world
+    self_collision: int  # robot-robot geometry pairs in contact
+
+    @property
+    def collision_free(self) -> bool:
+        return self.non_foot_ground == 0 and self.self_collision == 0
+
+
+def _geometry_pairs(contact_results):
+    for i in range(contact_results.num_point_pair_contacts()):
+        pair = contact_results.point_pair_contact_info(i).point_pair()
+        yield pair.id_A, pair.id_B
+    for i in range(contact_results.num_hydroelastic_contacts()):
+        surface = contact_results.hydroelastic_contact_info(i).contact_surface()
+        yield surface.id_M(), surface.id_N()
+
+
+def summarize_contacts(contact_results, indices: RobotIndices) -> ContactSummary:
+    feet, non_foot, self_pairs = set(), 0, 0
+    robot = indices.robot_geometry_ids
+    for a, b in _geometry_pairs(contact_results):
+        a_robot, b_robot = a in robot, b in robot
+        if a_robot and b_robot:
+            self_pairs += 1
+            continue
+        mine = a if a_robot else b if b_robot else None
+        if mine is None:
+            continue
+        if mine in indices.foot_geometry_ids:
+            feet.add(mine)
+        else:
+            non_foot += 1
+    return ContactSummary(frozenset(feet), non_foot, self_pairs)

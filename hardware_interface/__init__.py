@@ -1,0 +1,1 @@
+"""LCM hardware interface: the controller Diagram on a real robot."""

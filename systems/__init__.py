@@ -1,0 +1,1 @@
+"""Drake LeafSystems of PPAL, one per file."""
