@@ -39,6 +39,16 @@ class Terrain(ABC):
         """Ground height at the spawn point."""
         return float(self.height(self.spawn_xy().reshape(1, 2))[0])
 
+    # --- tiling: how a TerrainWorld places this terrain as one tile among others ---------
+    def footprint_half_extent(self) -> float:
+        """Half side (m) of the square, centred on the origin, outside which this terrain is
+        flat ground at z = 0. 0 for terrains that are flat everywhere."""
+        return 0.0
+
+    def add_features_to_plant(self, plant, offset_xy, prefix: str) -> None:
+        """Register the geometry above z = 0 (not the ground itself) shifted by `offset_xy`,
+        with geometry names starting with `prefix`. Flat terrains have none."""
+
 
 class FlatTerrain(Terrain):
     """An infinite flat ground plane (Drake HalfSpace) at height `z`."""

@@ -1,0 +1,1 @@
+"""Benchmarks: `python -m benchmarks.<name> [--json]`; see benchmarks/README.md."""

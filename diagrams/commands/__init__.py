@@ -1,0 +1,1 @@
+"""The `ppal` subcommands that live in the diagrams layer."""

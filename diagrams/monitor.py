@@ -1,0 +1,87 @@
+"""Advance a simulation while watching for falls and forbidden contacts."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from diagrams.contacts import summarize_contacts
+from models.kinematics import nominal_standing_height
+
+
+@dataclass(frozen=True)
+class RunStats:
+    """What happened during a monitored run. Heights are above the spawn ground."""
+
+    failure: str  # "" when nothing failed, else the first failure
+    failure_time: float  # s, nan when nothing failed
+    simulated_seconds: float
+    wall_seconds: float
+    final_base_height: float
+    nominal_height: float
+    min_base_height: float
+    max_tilt_deg: float
+
+    @property
+    def fell(self) -> bool:
+        return bool(self.failure)
+
+    @property
+    def real_time_factor(self) -> float:
+        return self.simulated_seconds / self.wall_seconds if self.wall_seconds > 0 else float("inf")
+
+
+def tilt_deg(quat_wxyz: np.ndarray) -> float:
+    """Angle between the base z axis and the world z axis, degrees."""
+    w, x, y, _ = quat_wxyz / np.linalg.norm(quat_wxyz)
+    return float(np.degrees(np.arccos(np.clip(1.0 - 2.0 * (x * x + y * y), -1.0, 1.0))))
+
+
+def check_posture(state: np.ndarray, ground: float, nominal: float, max_tilt: float = 30.0) -> str:
+    """The first posture failure of a robot state (37), or ""."""
+    if not np.all(np.isfinite(state)):
+        return "non-finite state"
+    if state[6] - ground < 0.5 * nominal:
+        return "base dropped below half its nominal height"
+    if tilt_deg(state[:4]) > max_tilt:
+        return f"base tilted over {max_tilt:g} degrees"
+    return ""
+
+
+def run_monitored(sim, simulator, seconds: float, check_period: float = 0.05, stop_on_failure: bool = True) -> RunStats:
+    """Advance `simulator` (built on `sim.diagram`) by `seconds`, checking every `check_period`.
+
+    Failures: non-finite state, non-foot ground contact, self-collision, base
+    below half its nominal height, tilt over 30 degrees.
+    """
+    context = simulator.get_context()
+    state_port = sim.diagram.GetOutputPort("robot_state")
+    contacts_port = sim.diagram.GetOutputPort("contact_results")
+    ground = sim.terrain.spawn_height()
+    nominal = nominal_standing_height(sim.morphology)
+    t0 = context.get_time()
+    failure, failure_time = "", float("nan")
+    min_h, max_tilt = np.inf, 0.0
+    start = time.perf_counter()
+    t = t0
+    while t < t0 + seconds - 1e-9:
+        t = min(t0 + seconds, t + check_period)
+        simulator.AdvanceTo(t)
+        x = state_port.Eval(context)
+        if np.all(np.isfinite(x)):
+            min_h, max_tilt = min(min_h, float(x[6] - ground)), max(max_tilt, tilt_deg(x[:4]))
+        problem = check_posture(x, ground, nominal)
+        if not problem:
+            summary = summarize_contacts(contacts_port.Eval(context), sim.indices)
+            problem = ("non-foot ground contact" if summary.non_foot_ground
+                       else "self-collision" if summary.self_collision else "")
+        if problem and not failure:
+            failure, failure_time = problem, t - t0
+            if stop_on_failure:
+                break
+    wall = time.perf_counter() - start
+    x = state_port.Eval(context)
+    return RunStats(failure, failure_time, context.get_time() - t0, wall, float(x[6] - ground), nominal,
+                    float(min_h), max_tilt)

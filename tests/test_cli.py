@@ -1,0 +1,57 @@
+import json
+import subprocess
+import sys
+
+import pytest
+
+
+def ppal(*args, check=True):
+    proc = subprocess.run([sys.executable, "-m", "diagrams.cli", *args], capture_output=True, text=True, timeout=300)
+    if check:
+        assert proc.returncode == 0, proc.stderr
+    return proc
+
+
+def test_simulate_json_from_subprocess():
+    out = ppal("simulate", "--robot", "a1", "--seconds", "1", "--json").stdout
+    result = json.loads(out)  # one JSON object, nothing else on stdout
+    assert result["robot"] == "a1" and result["fell"] is False
+    assert result["simulated_seconds"] == pytest.approx(1.0)
+    assert result["real_time_factor"] > 0 and result["wall_seconds"] > 0
+    assert abs(result["final_base_height"] - result["nominal_base_height"]) < 0.05
+
+
+def test_simulate_html_replay(tmp_path):
+    html = tmp_path / "replay.html"
+    result = json.loads(ppal("simulate", "--seconds", "0.5", "--html", str(html), "--json").stdout)
+    text = html.read_text()
+    assert result["html"] == str(html)
+    assert text.lstrip().lower().startswith("<!doctype html") or "<html" in text[:500].lower()
+    assert len(text) > 100_000 and "a1" in text  # self-contained: the viewer's JavaScript is inlined
+
+
+def test_simulate_sampled_robot():
+    result = json.loads(ppal("simulate", "--robot", "anymal_c", "--sample", "1", "--seed", "3",
+                             "--seconds", "0.5", "--json").stdout)
+    assert result["robot"] == "anymal_c_s3_1" and result["sample"] == 1
+
+
+def test_unknown_robot_is_a_clear_error():
+    proc = ppal("simulate", "--robot", "spot", check=False)
+    assert proc.returncode == 2
+    assert "known robots: a1, aliengo, anymal_b, anymal_c, laikago" in proc.stderr
+    assert proc.stdout == ""
+
+
+def test_robots_json():
+    robots = {r["name"]: r for r in json.loads(ppal("robots", "--json").stdout)["robots"]}
+    assert set(robots) == {"a1", "aliengo", "anymal_b", "anymal_c", "laikago"}
+    assert robots["laikago"]["role"] == "test"
+    assert len(robots["a1"]["descriptor"]) == 17
+    assert set(robots["a1"]["nominal_foot_positions"]) == {"LF", "RF", "LH", "RH"}
+
+
+def test_every_subcommand_has_help_and_json():
+    for command in ("robots", "simulate"):
+        text = ppal(command, "--help").stdout
+        assert "--json" in text
