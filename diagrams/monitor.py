@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from diagrams.contacts import summarize_contacts
+from systems.contacts import summarize_contacts
 from models.kinematics import nominal_standing_height
 
 

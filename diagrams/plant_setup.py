@@ -29,15 +29,19 @@ class RobotIndices:
     foot_geometry_ids: frozenset
     robot_geometry_ids: frozenset
     shank_frames: tuple  # per leg, LEG_NAMES order
+    shank_body_indices: tuple  # per leg, LEG_NAMES order
+    foot_geometry_by_leg: tuple  # foot collision GeometryId per leg, LEG_NAMES order
 
     @classmethod
     def of(cls, plant: MultibodyPlant, scene_graph: SceneGraph, instance: ModelInstanceIndex) -> "RobotIndices":
         inspector = scene_graph.model_inspector()
-        feet, robot = set(), set()
+        feet, robot, by_name = set(), set(), {}
         for b in plant.GetBodyIndices(instance):
             for gid in plant.GetCollisionGeometriesForBody(plant.get_body(b)):
                 robot.add(gid)
-                if inspector.GetName(gid).endswith("_foot_collision"):
+                name = inspector.GetName(gid).split("::")[-1]
+                by_name[name] = gid
+                if name.endswith("_foot_collision"):
                     feet.add(gid)
         return cls(
             model_instance=instance,
@@ -45,6 +49,8 @@ class RobotIndices:
             foot_geometry_ids=frozenset(feet),
             robot_geometry_ids=frozenset(robot),
             shank_frames=tuple(plant.GetFrameByName(f"{leg}_shank", instance) for leg in LEG_NAMES),
+            shank_body_indices=tuple(plant.GetBodyByName(f"{leg}_shank", instance).index() for leg in LEG_NAMES),
+            foot_geometry_by_leg=tuple(by_name[f"{leg}_foot_collision"] for leg in LEG_NAMES),
         )
 
 

@@ -3,7 +3,7 @@ import pytest
 from pydrake.systems.analysis import Simulator
 
 from diagrams.admission import stand_test
-from diagrams.contacts import summarize_contacts
+from systems.contacts import summarize_contacts
 from diagrams.simulation import SimulationConfig, make_simulation_diagram
 from models.reference_robots import REFERENCE_ROBOTS, reference_robot
 

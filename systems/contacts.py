@@ -9,8 +9,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from diagrams.plant_setup import RobotIndices
-
 
 @dataclass(frozen=True)
 class ContactSummary:
@@ -32,7 +30,8 @@ def _geometry_pairs(contact_results):
         yield surface.id_M(), surface.id_N()
 
 
-def summarize_contacts(contact_results, indices: RobotIndices) -> ContactSummary:
+def summarize_contacts(contact_results, indices) -> ContactSummary:
+    """Classify contacts; `indices` is a diagrams.plant_setup.RobotIndices (geometry id sets)."""
     feet, non_foot, self_pairs = set(), 0, 0
     robot = indices.robot_geometry_ids
     for a, b in _geometry_pairs(contact_results):

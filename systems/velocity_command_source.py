@@ -1,0 +1,93 @@
+"""VelocityCommandSource: the base velocity command (v_x, v_y, omega_z), resampled periodically.
+
+Commands are uniform in [-r v_x_max, r v_x_max] x [-r v_y_max, r v_y_max] x
+[-r w_max, r w_max] (the paper: 1.0 m/s, 0.75 m/s, 1.5 rad/s; r = range_fraction,
+0.8 in the robustness sweeps); with probability `zero_fraction` the command is
+exactly zero (standing still must be learned too). A new command is drawn at
+initialisation and every `resample_period` (4 s). Draw k uses
+``numpy.random.default_rng([seed, k])``: seed and k live in the Context, so a
+Context reset replays the same commands and `SetSeed` re-seeds an episode.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+
+@dataclass(kw_only=True)
+class CommandRanges:
+    """Training command ranges (the paper's), and the sampling of zero commands."""
+
+    v_x_max: float = 1.0
+    """|v_x| limit, m/s."""
+    v_y_max: float = 0.75
+    """|v_y| limit, m/s."""
+    omega_z_max: float = 1.5
+    """|omega_z| limit, rad/s."""
+    range_fraction: float = 1.0
+    """Fraction of the ranges used, in (0, 1] (0.8 for the robustness sweeps)."""
+    zero_fraction: float = 0.1
+    """Probability of a zero command, in [0, 1]."""
+    resample_period: float = 4.0
+    """Seconds between commands (> 0)."""
+
+    def __post_init__(self):
+        for name in ("v_x_max", "v_y_max", "omega_z_max", "resample_period"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v > 0):
+                raise ValueError(f"{name}: must be a finite number > 0, got {v!r}")
+        if not (0 < self.range_fraction <= 1):
+            raise ValueError(f"range_fraction: must be in (0, 1], got {self.range_fraction!r}")
+        if not (0 <= self.zero_fraction <= 1):
+            raise ValueError(f"zero_fraction: must be in [0, 1], got {self.zero_fraction!r}")
+
+    @property
+    def limits(self) -> np.ndarray:
+        return self.range_fraction * np.array([self.v_x_max, self.v_y_max, self.omega_z_max])
+
+
+def draw_command(ranges: CommandRanges, seed: int, k: int) -> np.ndarray:
+    """Command number `k` of the stream seeded by `seed`."""
+    rng = np.random.default_rng([int(seed), int(k)])
+    if rng.uniform() < ranges.zero_fraction:
+        return np.zeros(3)
+    return rng.uniform(-ranges.limits, ranges.limits)
+
+
+class VelocityCommandSource(LeafSystem):
+    """Seeded, periodically resampled velocity commands.
+
+    .. pydrake_system::
+
+        name: VelocityCommandSource
+        output_ports:
+        - velocity_command
+
+    State: the command (3), the draw counter and the seed (2).
+    """
+
+    def __init__(self, ranges: CommandRanges | None = None, seed: int = 0):
+        super().__init__()
+        self._ranges = CommandRanges() if ranges is None else ranges
+        self._command = self.DeclareDiscreteState(3)
+        self._stream = self.DeclareDiscreteState(np.array([float(seed), 0.0]))  # seed, next draw index
+        self.DeclareInitializationDiscreteUpdateEvent(self.DoDrawCommand)
+        self.DeclarePeriodicDiscreteUpdateEvent(self._ranges.resample_period, self._ranges.resample_period,
+                                                self.DoDrawCommand)
+        self.DeclareStateOutputPort("velocity_command", self._command)
+
+    @property
+    def ranges(self) -> CommandRanges:
+        return self._ranges
+
+    def SetSeed(self, context, seed: int) -> None:
+        """Restart the command stream of this episode from `seed`."""
+        context.get_mutable_discrete_state(self._stream).SetFromVector([float(seed), 0.0])
+
+    def DoDrawCommand(self, context, discrete_state):
+        seed, k = context.get_discrete_state(self._stream).get_value()
+        discrete_state.get_mutable_vector(self._command).SetFromVector(draw_command(self._ranges, seed, k))
+        discrete_state.get_mutable_vector(self._stream).SetFromVector([seed, k + 1])
