@@ -50,13 +50,16 @@ def check_posture(state: np.ndarray, ground: float, nominal: float, max_tilt: fl
     return ""
 
 
-def run_monitored(sim, simulator, seconds: float, check_period: float = 0.05, stop_on_failure: bool = True) -> RunStats:
+def run_monitored(sim, simulator, seconds: float, check_period: float = 0.05, stop_on_failure: bool = True,
+                  on_check=None) -> RunStats:
     """Advance `simulator` (built on `sim.diagram`) by `seconds`, checking every `check_period`.
 
     Failures: non-finite state, non-foot ground contact, self-collision, base
-    below half its nominal height, tilt over 30 degrees.
+    below half its nominal height, tilt over 30 degrees. `on_check(context)` is
+    called at every check (e.g. to accumulate tracking errors).
     """
     context = simulator.get_context()
+    sim_context = sim.diagram.GetMyContextFromRoot(context)  # sim.diagram may sit inside a closed loop
     state_port = sim.diagram.GetOutputPort("robot_state")
     contacts_port = sim.diagram.GetOutputPort("contact_results")
     ground = sim.terrain.spawn_height()
@@ -69,12 +72,14 @@ def run_monitored(sim, simulator, seconds: float, check_period: float = 0.05, st
     while t < t0 + seconds - 1e-9:
         t = min(t0 + seconds, t + check_period)
         simulator.AdvanceTo(t)
-        x = state_port.Eval(context)
+        x = state_port.Eval(sim_context)
+        if on_check is not None:
+            on_check(context)
         if np.all(np.isfinite(x)):
             min_h, max_tilt = min(min_h, float(x[6] - ground)), max(max_tilt, tilt_deg(x[:4]))
         problem = check_posture(x, ground, nominal)
         if not problem:
-            summary = summarize_contacts(contacts_port.Eval(context), sim.indices)
+            summary = summarize_contacts(contacts_port.Eval(sim_context), sim.indices)
             problem = ("non-foot ground contact" if summary.non_foot_ground
                        else "self-collision" if summary.self_collision else "")
         if problem and not failure:
@@ -82,6 +87,6 @@ def run_monitored(sim, simulator, seconds: float, check_period: float = 0.05, st
             if stop_on_failure:
                 break
     wall = time.perf_counter() - start
-    x = state_port.Eval(context)
+    x = state_port.Eval(sim_context)
     return RunStats(failure, failure_time, context.get_time() - t0, wall, float(x[6] - ground), nominal,
                     float(min_h), max_tilt)

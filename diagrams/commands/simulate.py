@@ -23,6 +23,14 @@ def register(subparsers) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed of every random draw (default 0)")
     p.add_argument("--sample", type=int, default=None, metavar="K",
                    help="use admitted sampled configuration K of the robot (drawn with --seed)")
+    p.add_argument("--terrain", default="flat", help="terrain kind: flat, slope, stairs or hilly (default flat)")
+    p.add_argument("--terrain-sr", type=float, default=0.1,
+                   help="terrain sampling range in (0, 1]: 0.1 easy, 1 the paper's whole table (default 0.1)")
+    p.add_argument("--variant", default=None,
+                   help="run the learned controller of this variant (moral, moral_blind, moral_plus, ppal) "
+                        "in closed loop with random velocity commands; default: hold the nominal pose")
+    p.add_argument("--checkpoint", type=Path, default=None,
+                   help="controller checkpoint for --variant (without one: freshly initialised networks)")
     p.add_argument("--time-step", type=float, default=0.005, help="physics step in s (default 0.005)")
     p.add_argument("--meshcat", action="store_true", help="show the run in a Meshcat viewer (prints its URL)")
     p.add_argument("--html", type=Path, default=None, metavar="FILE",
@@ -65,15 +73,35 @@ def run(args) -> int:
         from pydrake.geometry import StartMeshcat
 
         meshcat = StartMeshcat()
-    sim = make_simulation_diagram(morphology, config, meshcat=meshcat)
-    context = sim.diagram.CreateDefaultContext()
-    sim.set_spawn_state(context)
-    sim.diagram.GetInputPort("joint_position_command").FixValue(context, standing_joint_targets(morphology))
-    simulator = Simulator(sim.diagram, context)
+    from models.terrain.factory import make_terrain
+
+    terrain = make_terrain(args.terrain, sr=args.terrain_sr, seed=args.seed)
+    tracking = None
+    if args.variant is None:
+        if args.checkpoint is not None:
+            raise ValueError("--checkpoint: needs --variant")
+        controller = "standing_pd"
+        sim = make_simulation_diagram(morphology, config, terrain=terrain, meshcat=meshcat)
+        root = sim.diagram
+        context = root.CreateDefaultContext()
+        sim.set_spawn_state(context)
+        root.GetInputPort("joint_position_command").FixValue(context, standing_joint_targets(morphology))
+    else:
+        from diagrams.closed_loop import make_closed_loop
+        from diagrams.tracking import TrackingError
+
+        networks, controller = _load_networks(args.variant, args.checkpoint, args.seed)
+        loop = make_closed_loop(morphology, networks, args.variant, terrain, config, seed=args.seed, meshcat=meshcat)
+        sim, root = loop.sim, loop.diagram
+        context = root.CreateDefaultContext()
+        loop.set_initial_state(context, seed=args.seed)
+        tracking = TrackingError(root)
+    simulator = Simulator(root, context)
     if meshcat is not None and args.html:
         sim.meshcat_visualizer.StartRecording()
     simulator.Initialize()
-    stats = run_monitored(sim, simulator, args.seconds, stop_on_failure=False)
+    stats = run_monitored(sim, simulator, args.seconds, stop_on_failure=False,
+                          on_check=tracking.accumulate if tracking else None)
     if meshcat is not None and args.html:
         sim.meshcat_visualizer.StopRecording()
         sim.meshcat_visualizer.PublishRecording()
@@ -84,7 +112,9 @@ def run(args) -> int:
     result = {
         "robot": morphology.name,
         "terrain": sim.terrain.name,
-        "controller": "standing_pd",
+        "terrain_sr": args.terrain_sr,
+        "controller": controller,
+        "variant": args.variant,
         "seed": args.seed,
         "sample": args.sample,
         "simulated_seconds": stats.simulated_seconds,
@@ -97,7 +127,9 @@ def run(args) -> int:
         "html": str(args.html) if args.html else None,
         "meshcat_url": meshcat.web_url() if meshcat is not None else None,
     }
-    human = (f"{morphology.name} on {sim.terrain.name}: {stats.simulated_seconds:.2f} s simulated in "
+    if tracking is not None:
+        result["mean_tracking_error"] = tracking.summary()
+    human = (f"{morphology.name} on {sim.terrain.name} ({controller}): {stats.simulated_seconds:.2f} s simulated in "
              f"{stats.wall_seconds:.2f} s (x{stats.real_time_factor:.1f} real time), final base height "
              f"{stats.final_base_height:.3f} m (nominal {stats.nominal_height:.3f}), "
              + (f"FELL: {stats.failure} at {stats.failure_time:.2f} s" if stats.fell else "stood"))
@@ -105,3 +137,20 @@ def run(args) -> int:
         human += f"\nreplay written to {args.html}"
     emit(result, args.json, human)
     return 0
+
+
+def _load_networks(variant_name: str, checkpoint, seed: int):
+    """(networks, description): from a checkpoint, or freshly initialised (and say so)."""
+    import sys
+
+    from systems.checkpoint import load_checkpoint
+    from systems.networks import make_networks
+    from systems.variants import variant
+
+    variant(variant_name)  # unknown names list the known ones
+    if checkpoint is None:
+        print(f"ppal simulate: no --checkpoint: {variant_name} runs freshly initialised (untrained) networks "
+              f"(seed {seed})", file=sys.stderr)
+        return make_networks(variant_name, seed), f"{variant_name}_untrained"
+    networks, _, _ = load_checkpoint(checkpoint, expected_variant=variant_name)
+    return networks, f"{variant_name}:{checkpoint}"

@@ -1,0 +1,150 @@
+"""The actor as a Drake system: a discrete, zero-order-hold policy at the control rate."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import EventStatus, LeafSystem
+
+from models.morphology import NUM_JOINTS
+from systems.checkpoint import INFERENCE_DTYPE, NumpyMLP, NumpyNormalizer
+from systems.networks import ControllerNetworks
+from systems.variants import (
+    ACTION_SCALE,
+    ACTION_SIZE,
+    DESCRIPTOR_SIZE,
+    HEIGHTMAP_SIZE,
+    PROPRIO_OBS_SIZE,
+    VELOCITY_SIZE,
+    Variant,
+)
+from systems.variants import variant as lookup_variant
+
+_MAX_EXACT_INTEGER = 2**53  # the seed and counter live in float64 state: integers stay exact below this
+
+
+def actor_observation_layout(variant_name: str) -> dict[str, slice]:
+    """Where each part of o^a sits, in order: v*, o^h, q^n, [Hn (ppal only)], o_m*."""
+    sizes = [("velocity_estimate", VELOCITY_SIZE), ("observation", PROPRIO_OBS_SIZE), ("nominal_q", NUM_JOINTS)]
+    if lookup_variant(variant_name).actor_heightmap:
+        sizes.append(("heightmap_noisy", HEIGHTMAP_SIZE))
+    sizes.append(("morphology_estimate", DESCRIPTOR_SIZE))
+    layout, start = {}, 0
+    for name, size in sizes:
+        layout[name] = slice(start, start + size)
+        start += size
+    return layout
+
+
+class Policy(LeafSystem):
+    """The actor: every control period, o^a -> action a -> q_des = q^n + 0.6 a.
+
+    A periodic discrete update (offset 0, period ``control_period``) reads the
+    inputs, builds o^a = [v*, o^h, q^n, Hn (ppal only), o_m*], normalises it,
+    runs the actor MLP and stores q_des, a and the raw o^a in discrete state.
+    The outputs are those state groups, so the system has no direct
+    feedthrough and holds each command for one period, as a robot's
+    controller does. Initial state: q_des = q^n, a = 0, o^a = 0.
+
+    Deterministic mode (evaluation, deployment) executes the actor mean.
+    Stochastic mode (rollouts) executes a = mean + std * eps, where eps is drawn
+    from ``numpy.random.default_rng([seed, counter])``: the seed and an update
+    counter are a discrete state group, so the noise is a pure function of the
+    Context, a fresh or reset Context replays the same actions, and
+    :meth:`set_seed` gives each episode its own stream. (SeedSequence hashing of
+    [seed, counter] gives independent streams for neighbouring counters; it costs
+    about 9 us per update.) The counter advances in both modes.
+
+    The weights are a frozen numpy copy of ``networks`` taken at construction.
+
+    .. pydrake_system::
+
+        name: Policy
+        input_ports:
+        - velocity_estimate
+        - observation
+        - morphology_estimate
+        - heightmap_noisy (ppal only)
+        output_ports:
+        - joint_position_command
+        - action
+        - actor_observation
+
+    - ``velocity_estimate`` (3): v* from the estimator.
+    - ``observation`` (45): the current o^h.
+    - ``morphology_estimate`` (17): o_m* from the estimator.
+    - ``heightmap_noisy`` (108): the noisy scan Hn; declared for ``ppal`` only.
+    - ``joint_position_command`` (12): q_des, in JOINT_NAMES order.
+    - ``action`` (12): the action a last executed.
+    - ``actor_observation`` (185 ppal, 77 blind): the unnormalised o^a it was computed from.
+    """
+
+    def __init__(self, networks: ControllerNetworks, variant: str | Variant, nominal_q, control_period: float = 0.01,
+                 stochastic: bool = False, seed: int = 0):
+        super().__init__()
+        self._variant = variant if isinstance(variant, Variant) else lookup_variant(variant)
+        if networks.variant_name != self._variant.name:
+            raise ValueError(f"networks are for variant {networks.variant_name!r} but the Policy is for "
+                             f"{self._variant.name!r}; actor input {networks.actor.mlp.input_size} vs "
+                             f"{self._variant.actor_obs_size}")
+        self._nominal_q = np.array(nominal_q, dtype=float).reshape(-1)
+        if self._nominal_q.shape != (NUM_JOINTS,):
+            raise ValueError(f"nominal_q must have {NUM_JOINTS} entries, got {self._nominal_q.size}")
+        if not control_period > 0:
+            raise ValueError(f"control_period must be > 0, got {control_period}")
+        _check_seed(seed)
+        self._stochastic = bool(stochastic)
+        self._normalize = NumpyNormalizer.from_torch(networks.actor_normalizer)
+        self._mlp = NumpyMLP.from_torch(networks.actor.mlp, INFERENCE_DTYPE)
+        self._std = networks.actor.std.detach().cpu().numpy().astype(float)
+        obs_size = self._variant.actor_obs_size
+
+        self._velocity_port = self.DeclareVectorInputPort("velocity_estimate", VELOCITY_SIZE)
+        self._observation_port = self.DeclareVectorInputPort("observation", PROPRIO_OBS_SIZE)
+        self._morphology_port = self.DeclareVectorInputPort("morphology_estimate", DESCRIPTOR_SIZE)
+        self._heightmap_port = (self.DeclareVectorInputPort("heightmap_noisy", HEIGHTMAP_SIZE)
+                                if self._variant.actor_heightmap else None)
+
+        self._q_des_index = self.DeclareDiscreteState(self._nominal_q)
+        self._action_index = self.DeclareDiscreteState(ACTION_SIZE)
+        self._observation_index = self.DeclareDiscreteState(obs_size)
+        self._rng_index = self.DeclareDiscreteState(np.array([float(seed), 0.0]))  # [seed, counter]
+        self.DeclarePeriodicDiscreteUpdateEvent(control_period, 0.0, self.DoPolicyUpdate)
+
+        self.DeclareStateOutputPort("joint_position_command", self._q_des_index)
+        self.DeclareStateOutputPort("action", self._action_index)
+        self.DeclareStateOutputPort("actor_observation", self._observation_index)
+
+    @property
+    def stochastic(self) -> bool:
+        return self._stochastic
+
+    def set_seed(self, context, seed: int) -> None:
+        """Start a new noise stream in `context`: seed `seed`, counter 0."""
+        _check_seed(seed)
+        context.SetDiscreteState(self._rng_index, np.array([float(seed), 0.0]))
+
+    def ActorObservation(self, context) -> np.ndarray:
+        """o^a from the inputs now (what the next update would use)."""
+        parts = [self._velocity_port.Eval(context), self._observation_port.Eval(context), self._nominal_q]
+        if self._heightmap_port is not None:
+            parts.append(self._heightmap_port.Eval(context))
+        parts.append(self._morphology_port.Eval(context))
+        return np.concatenate(parts)
+
+    def DoPolicyUpdate(self, context, discrete_state) -> EventStatus:
+        observation = self.ActorObservation(context)
+        action = self._mlp(self._normalize(observation)).astype(np.float64)
+        seed, counter = (int(x) for x in context.get_discrete_state(self._rng_index).value())
+        if self._stochastic:
+            action = action + self._std * np.random.default_rng([seed, counter]).standard_normal(ACTION_SIZE)
+        discrete_state.get_mutable_vector(self._q_des_index).SetFromVector(
+            self._nominal_q + ACTION_SCALE * action)
+        discrete_state.get_mutable_vector(self._action_index).SetFromVector(action)
+        discrete_state.get_mutable_vector(self._observation_index).SetFromVector(observation)
+        discrete_state.get_mutable_vector(self._rng_index).SetFromVector([float(seed), float(counter + 1)])
+        return EventStatus.Succeeded()
+
+
+def _check_seed(seed) -> None:
+    if not (isinstance(seed, (int, np.integer)) and 0 <= seed < _MAX_EXACT_INTEGER):
+        raise ValueError(f"seed must be an integer in [0, 2**53), got {seed!r}")

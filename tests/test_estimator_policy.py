@@ -1,0 +1,239 @@
+"""systems/estimator.py and systems/policy.py: ports, layout, outputs vs the torch networks, randomness."""
+
+import numpy as np
+import pytest
+import torch
+from pydrake.systems.analysis import Simulator
+
+from models.reference_robots import reference_robot
+from systems.estimator import Estimator
+from systems.networks import NetworkConfig, make_networks
+from systems.policy import Policy, actor_observation_layout
+
+NOMINAL_Q = np.array(reference_robot("a1").nominal_q)
+
+
+def _trained_like(variant_name, seed=0, **config):
+    """Networks whose normalisers have non-trivial statistics, so normalisation is exercised."""
+    networks = make_networks(variant_name, seed, NetworkConfig(**config))
+    rng = np.random.default_rng(seed)
+    for norm in (networks.estimator_normalizer, networks.actor_normalizer, networks.critic_normalizer):
+        norm.update(torch.as_tensor(rng.normal(0.3, 1.5, (32, norm.size)), dtype=torch.float32))
+    return networks.eval()
+
+
+def _fix_random_inputs(system, context, seed=0):
+    rng = np.random.default_rng(seed)
+    values = {}
+    for i in range(system.num_input_ports()):
+        port = system.get_input_port(i)
+        values[port.get_name()] = rng.standard_normal(port.size())
+        port.FixValue(context, values[port.get_name()])
+    return values
+
+
+def _torch_actor_mean(networks, observation):
+    return networks.actor_mean(torch.as_tensor(observation, dtype=torch.float32)).numpy().astype(float)
+
+
+# --- Estimator ------------------------------------------------------------------------------------
+def test_estimator_matches_the_torch_estimator():
+    networks = _trained_like("ppal")
+    system = Estimator(networks)
+    context = system.CreateDefaultContext()
+    history = _fix_random_inputs(system, context)["observation_history"]
+    expected = networks.estimate(torch.as_tensor(history, dtype=torch.float32)).numpy()
+    velocity = system.GetOutputPort("velocity_estimate").Eval(context)
+    morphology = system.GetOutputPort("morphology_estimate").Eval(context)
+    np.testing.assert_allclose(np.concatenate([velocity, morphology]), expected, rtol=1e-5, atol=1e-6)
+    assert velocity.shape == (3,) and morphology.shape == (17,)
+
+
+def test_estimator_ports_and_feedthrough():
+    system = Estimator(make_networks("moral", 0))
+    assert system.num_input_ports() == 1 and system.GetInputPort("observation_history").size() == 270
+    assert [system.get_output_port(i).get_name() for i in range(2)] == ["velocity_estimate", "morphology_estimate"]
+    assert system.HasDirectFeedthrough(0, 0) and system.HasDirectFeedthrough(0, 1)
+    assert system.num_discrete_state_groups() == 0 and system.num_continuous_states() == 0
+
+
+def test_estimator_follows_its_input():
+    system = Estimator(make_networks("ppal", 0))
+    context = system.CreateDefaultContext()
+    port = system.GetInputPort("observation_history")
+    port.FixValue(context, np.zeros(270))
+    first = system.GetOutputPort("velocity_estimate").Eval(context).copy()
+    port.FixValue(context, np.ones(270))  # the cached network output must be invalidated
+    assert not np.allclose(system.GetOutputPort("velocity_estimate").Eval(context), first)
+
+
+# --- Policy ---------------------------------------------------------------------------------------
+@pytest.mark.parametrize("name, size", [("moral", 77), ("moral_blind", 77), ("moral_plus", 77), ("ppal", 185)])
+def test_policy_ports_and_sizes(name, size):
+    system = Policy(make_networks(name, 0), name, NOMINAL_Q)
+    inputs = [system.get_input_port(i).get_name() for i in range(system.num_input_ports())]
+    expected = ["velocity_estimate", "observation", "morphology_estimate"]
+    assert inputs == expected + (["heightmap_noisy"] if name == "ppal" else [])
+    assert system.HasInputPort("heightmap_noisy") == (name == "ppal")
+    outputs = {system.get_output_port(i).get_name(): system.get_output_port(i).size()
+               for i in range(system.num_output_ports())}
+    assert outputs == {"joint_position_command": 12, "action": 12, "actor_observation": size}
+    assert not system.HasAnyDirectFeedthrough()
+    assert actor_observation_layout(name)["morphology_estimate"].stop == size
+
+
+def test_actor_observation_layout_order():
+    assert actor_observation_layout("ppal") == {
+        "velocity_estimate": slice(0, 3), "observation": slice(3, 48), "nominal_q": slice(48, 60),
+        "heightmap_noisy": slice(60, 168), "morphology_estimate": slice(168, 185)}
+    assert actor_observation_layout("moral_blind") == {
+        "velocity_estimate": slice(0, 3), "observation": slice(3, 48), "nominal_q": slice(48, 60),
+        "morphology_estimate": slice(60, 77)}
+
+
+def test_policy_initial_state_holds_the_nominal_pose():
+    system = Policy(make_networks("ppal", 0), "ppal", NOMINAL_Q)
+    context = system.CreateDefaultContext()
+    np.testing.assert_array_equal(system.GetOutputPort("joint_position_command").Eval(context), NOMINAL_Q)
+    np.testing.assert_array_equal(system.GetOutputPort("action").Eval(context), np.zeros(12))
+
+
+@pytest.mark.parametrize("name", ["ppal", "moral_blind"])
+def test_deterministic_update_is_nominal_plus_scaled_actor_mean(name):
+    networks = _trained_like(name, seed=4)
+    system = Policy(networks, name, NOMINAL_Q, control_period=0.01, stochastic=False)
+    context = system.CreateDefaultContext()
+    inputs = _fix_random_inputs(system, context, seed=1)
+    parts = [inputs["velocity_estimate"], inputs["observation"], NOMINAL_Q]
+    if name == "ppal":
+        parts.append(inputs["heightmap_noisy"])
+    observation = np.concatenate(parts + [inputs["morphology_estimate"]])
+    mean = _torch_actor_mean(networks, observation)
+
+    updated = system.EvalUniquePeriodicDiscreteUpdate(context)
+    context.SetDiscreteState(updated)
+    np.testing.assert_array_equal(system.GetOutputPort("actor_observation").Eval(context), observation)
+    np.testing.assert_allclose(system.GetOutputPort("action").Eval(context), mean, rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(system.GetOutputPort("joint_position_command").Eval(context),
+                               NOMINAL_Q + 0.6 * mean, rtol=1e-5, atol=1e-6)
+    # Deterministic mode ignores the seed.
+    other = Policy(networks, name, NOMINAL_Q, stochastic=False, seed=99)
+    other_context = other.CreateDefaultContext()
+    _fix_random_inputs(other, other_context, seed=1)
+    np.testing.assert_array_equal(other.EvalUniquePeriodicDiscreteUpdate(other_context).get_vector(1).value(),
+                                  updated.get_vector(1).value())
+
+
+def test_actor_observation_places_each_input_by_layout():
+    system = Policy(make_networks("ppal", 0), "ppal", NOMINAL_Q)
+    context = system.CreateDefaultContext()
+    marks = {"velocity_estimate": 1.0, "observation": 2.0, "heightmap_noisy": 4.0, "morphology_estimate": 5.0}
+    for name, value in marks.items():
+        port = system.GetInputPort(name)
+        port.FixValue(context, np.full(port.size(), value))
+    observation = system.ActorObservation(context)
+    for name, part in actor_observation_layout("ppal").items():
+        expected = NOMINAL_Q if name == "nominal_q" else np.full(part.stop - part.start, marks[name])
+        np.testing.assert_array_equal(observation[part], expected)
+
+
+def _rollout_actions(system, context, steps=3):
+    """Actions of `steps` control updates simulated from `context` (updates at t = 0, 0.01, ...)."""
+    simulator = Simulator(system, context)
+    actions = []
+    for k in range(steps):
+        simulator.AdvanceTo(0.01 * k + 0.005)
+        actions.append(system.GetOutputPort("action").Eval(context).copy())
+    return np.array(actions)
+
+
+def test_stochastic_actions_are_reproducible_from_the_seed():
+    networks = _trained_like("ppal", seed=2, action_std=0.5)
+    system = Policy(networks, "ppal", NOMINAL_Q, stochastic=True, seed=5)
+    first_context = system.CreateDefaultContext()
+    inputs = _fix_random_inputs(system, first_context, seed=3)
+    first = _rollout_actions(system, first_context)
+
+    again = system.CreateDefaultContext()
+    _fix_random_inputs(system, again, seed=3)
+    np.testing.assert_array_equal(_rollout_actions(system, again), first)
+
+    # Resetting the state of a used Context replays the same noise.
+    system.SetDefaultContext(first_context)
+    first_context.SetTime(0.0)
+    np.testing.assert_array_equal(_rollout_actions(system, first_context), first)
+
+    # Inputs are constant, so the mean is too: the noise changes every step and is std * N(0, I)
+    # from numpy.random.default_rng([seed, counter]).
+    observation = np.concatenate([inputs["velocity_estimate"], inputs["observation"], NOMINAL_Q,
+                                  inputs["heightmap_noisy"], inputs["morphology_estimate"]])
+    mean = _torch_actor_mean(networks, observation)
+    for counter, action in enumerate(first):
+        eps = np.random.default_rng([5, counter]).standard_normal(12)
+        np.testing.assert_allclose(action, mean + 0.5 * eps, rtol=1e-5, atol=1e-5)
+    assert not np.allclose(first[0], first[1])
+
+
+def test_stochastic_actions_differ_across_seeds():
+    networks = _trained_like("moral", seed=0)
+    actions = {}
+    for seed in (0, 1):
+        system = Policy(networks, "moral", NOMINAL_Q, stochastic=True, seed=seed)
+        context = system.CreateDefaultContext()
+        _fix_random_inputs(system, context)
+        actions[seed] = _rollout_actions(system, context, steps=2)
+    assert not np.allclose(actions[0], actions[1])
+    # set_seed switches a context to another seed's stream.
+    system = Policy(networks, "moral", NOMINAL_Q, stochastic=True, seed=0)
+    context = system.CreateDefaultContext()
+    _fix_random_inputs(system, context)
+    system.set_seed(context, 1)
+    np.testing.assert_array_equal(_rollout_actions(system, context, steps=2), actions[1])
+
+
+def test_policy_is_a_zero_order_hold_at_the_control_period():
+    system = Policy(make_networks("moral", 0), "moral", NOMINAL_Q, control_period=0.02, stochastic=True)
+    context = system.CreateDefaultContext()
+    _fix_random_inputs(system, context)
+    simulator = Simulator(system, context)
+    simulator.AdvanceTo(0.001)
+    held = system.GetOutputPort("joint_position_command").Eval(context).copy()
+    assert not np.allclose(held, NOMINAL_Q)  # the update at t = 0 already acted
+    simulator.AdvanceTo(0.019)
+    np.testing.assert_array_equal(system.GetOutputPort("joint_position_command").Eval(context), held)
+    simulator.AdvanceTo(0.021)
+    assert not np.allclose(system.GetOutputPort("joint_position_command").Eval(context), held)
+
+
+def test_policy_refuses_networks_of_another_variant_and_bad_arguments():
+    with pytest.raises(ValueError, match="networks are for variant 'moral_blind'.*actor input 77 vs 185"):
+        Policy(make_networks("moral_blind", 0), "ppal", NOMINAL_Q)
+    with pytest.raises(ValueError, match="nominal_q must have 12"):
+        Policy(make_networks("ppal", 0), "ppal", NOMINAL_Q[:11])
+    with pytest.raises(ValueError, match="seed"):
+        Policy(make_networks("ppal", 0), "ppal", NOMINAL_Q, seed=-1)
+
+
+def test_estimator_feeds_policy_in_a_diagram():
+    from pydrake.systems.framework import DiagramBuilder
+
+    networks = _trained_like("ppal", seed=6)
+    builder = DiagramBuilder()
+    estimator = builder.AddSystem(Estimator(networks))
+    policy = builder.AddSystem(Policy(networks, "ppal", NOMINAL_Q))
+    for name in ("velocity_estimate", "morphology_estimate"):
+        builder.Connect(estimator.GetOutputPort(name), policy.GetInputPort(name))
+    for system, name in ((estimator, "observation_history"), (policy, "observation"), (policy, "heightmap_noisy")):
+        builder.ExportInput(system.GetInputPort(name), name)
+    builder.ExportOutput(policy.GetOutputPort("joint_position_command"), "joint_position_command")
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    rng = np.random.default_rng(7)
+    history, observation, heightmap = rng.standard_normal(270), rng.standard_normal(45), rng.standard_normal(108)
+    for name, value in (("observation_history", history), ("observation", observation), ("heightmap_noisy", heightmap)):
+        diagram.GetInputPort(name).FixValue(context, value)
+    Simulator(diagram, context).AdvanceTo(0.005)
+    estimate = networks.estimate(torch.as_tensor(history, dtype=torch.float32)).numpy().astype(float)
+    o_a = np.concatenate([estimate[:3], observation, NOMINAL_Q, heightmap, estimate[3:]])
+    np.testing.assert_allclose(diagram.GetOutputPort("joint_position_command").Eval(context),
+                               NOMINAL_Q + 0.6 * _torch_actor_mean(networks, o_a), rtol=1e-5, atol=1e-5)
