@@ -115,7 +115,7 @@ def _leg_links(m: Morphology, leg: str) -> str:
     return "".join(parts)
 
 
-def _leg_joints(m: Morphology, leg: str, leg_index: int) -> str:
+def _leg_joints(m: Morphology, leg: str, leg_index: int, pd_in_plant: bool) -> str:
     parents = {"HAA": "base", "HFE": f"{leg}_hip", "KFE": f"{leg}_thigh"}
     children = {"HAA": f"{leg}_hip", "HFE": f"{leg}_thigh", "KFE": f"{leg}_shank"}
     out = []
@@ -127,13 +127,18 @@ def _leg_joints(m: Morphology, leg: str, leg_index: int) -> str:
             f"<lower>{m.joint_lower[i]:.9g}</lower><upper>{m.joint_upper[i]:.9g}</upper>"
             f"<effort>{m.torque_limit[i]:.9g}</effort><velocity>{m.velocity_limit[i]:.9g}</velocity>"
             f"</limit></axis>"
-            f"<drake:controller_gains p='{m.kp[i]:.9g}' d='{m.kd[i]:.9g}'/></joint>"
+            + (f"<drake:controller_gains p='{m.kp[i]:.9g}' d='{m.kd[i]:.9g}'/>" if pd_in_plant else "")
+            + "</joint>"
         )
     return "".join(out)
 
 
-def morphology_to_sdf(m: Morphology) -> str:
-    """The SDFormat (1.9) string of `m`; its model is named `m.name`."""
+def morphology_to_sdf(m: Morphology, pd_in_plant: bool = True) -> str:
+    """The SDFormat (1.9) string of `m`; its model is named `m.name`.
+
+    With `pd_in_plant` False the actuators carry no PD gains: the plant is torque
+    controlled (for the JointPdController / ActuatorNetwork LeafSystems).
+    """
     base_inertia = (
         box_inertia(m.base_mass, m.base_size) if m.base_inertia is None else np.diag(m.base_inertia)
     )
@@ -145,7 +150,7 @@ def morphology_to_sdf(m: Morphology) -> str:
         "</link>"
     )
     legs = "".join(_leg_links(m, leg) for leg in LEG_NAMES)
-    joints = "".join(_leg_joints(m, leg, i) for i, leg in enumerate(LEG_NAMES))
+    joints = "".join(_leg_joints(m, leg, i, pd_in_plant) for i, leg in enumerate(LEG_NAMES))
     return (
         "<?xml version='1.0'?><sdf version='1.9' xmlns:drake='http://drake.mit.edu'>"
         f"<model name='{m.name}'>{base}{legs}{joints}</model></sdf>"

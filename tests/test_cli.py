@@ -49,6 +49,7 @@ def test_robots_json():
     assert robots["laikago"]["role"] == "test"
     assert len(robots["a1"]["descriptor"]) == 17
     assert set(robots["a1"]["nominal_foot_positions"]) == {"LF", "RF", "LH", "RH"}
+    assert len(robots["a1"]["scan_grid"]) == 108 and len(robots["a1"]["scan_grid"][0]) == 2
 
 
 def test_every_subcommand_has_help_and_json():

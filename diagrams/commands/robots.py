@@ -15,6 +15,7 @@ def register(subparsers) -> None:
 
 def robot_summary(name: str) -> dict:
     from models.descriptor import DESCRIPTOR_NAMES, descriptor
+    from models.heightmap_grid import scan_grid_for
     from models.kinematics import foot_positions, nominal_standing_height
     from models.morphology import LEG_NAMES
     from models.reference_robots import REFERENCE_ROBOTS
@@ -31,12 +32,9 @@ def robot_summary(name: str) -> dict:
         "nominal_standing_height": nominal_standing_height(m),
         "nominal_foot_positions": {leg: feet[i].tolist() for i, leg in enumerate(LEG_NAMES)},
         "descriptor": dict(zip(DESCRIPTOR_NAMES, descriptor(m).tolist())),
+        # Heightmap scan points (108 x 2) in the base frame, x-major (point k = i * 9 + j).
+        "scan_grid": scan_grid_for(m).tolist(),
     }
-    try:  # the heightmap grid comes with the terrain layer
-        from models.heightmap_grid import scan_grid_for
-    except ImportError:
-        return summary
-    summary["scan_grid"] = scan_grid_for(m).tolist()
     return summary
 
 

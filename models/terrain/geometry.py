@@ -32,14 +32,19 @@ def add_box(plant, name: str, center, size, mu: float, color=FEATURE_COLOR) -> N
     plant.RegisterVisualGeometry(plant.world_body(), X, shape, f"{name}_visual", color)
 
 
-def add_half_space(plant, name: str, z: float, mu: float) -> None:
-    """An infinite ground plane at height `z`."""
-    from pydrake.geometry import HalfSpace
-    from pydrake.math import RigidTransform
+GROUND_RUNOUT = 500.0  # ground slabs reach this far beyond a terrain's features, m
+GROUND_THICKNESS = 1.0
 
-    X = RigidTransform([0.0, 0.0, float(z)])
-    plant.RegisterCollisionGeometry(plant.world_body(), X, HalfSpace(), f"{name}_collision", _friction(mu))
-    plant.RegisterVisualGeometry(plant.world_body(), X, HalfSpace(), f"{name}_visual", TERRAIN_COLOR)
+
+def add_ground_slab(plant, name: str, half_extent: float, mu: float, z_top: float = 0.0, center_xy=(0.0, 0.0)) -> None:
+    """Flat ground as a box of half side `half_extent` with its top at `z_top`.
+
+    Used instead of a HalfSpace under feature boxes: Drake 1.51 segfaults while
+    registering many overlapping anchored boxes together with a HalfSpace
+    (reproduced with a HalfSpace and 60 concentric boxes; a big box is fine).
+    """
+    center = [center_xy[0], center_xy[1], z_top - GROUND_THICKNESS / 2]
+    add_box(plant, name, center, [2 * half_extent, 2 * half_extent, GROUND_THICKNESS], mu, TERRAIN_COLOR)
 
 
 def obj_text(vertices: np.ndarray, faces: np.ndarray | None = None) -> str:

@@ -1,7 +1,8 @@
 """Hills: a seeded fractal height field on one square tile with a flat spawn pad.
 
-The raw field is ``z_scale * (fbm + 1) / 2`` (so 0 <= h <= z_scale; fbm from
-:mod:`models.terrain.noise`) sampled on ``num_samples x num_samples`` cells
+The raw field is ``z_scale * (fbm + a) / 2`` with |fbm| <= a (so
+0 <= h <= z_scale; fbm and its bound a from :mod:`models.terrain.noise`; a = 0,
+flat ground, for zero octaves) sampled on ``num_samples x num_samples`` cells
 over ``tile_size`` (the paper's "number of samples" is the height-field
 resolution, as in RaiSim's terrain generator). It is faded to 0 on the spawn
 pad at the centre and at the tile border (smoothstep over ``blend``), so the
@@ -21,14 +22,13 @@ height function:
   (benchmarks/terrain.py measures both).
 """
 
-from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
 
 from models.terrain.base import Terrain
-from models.terrain.geometry import add_box, add_half_space, in_memory_mesh, obj_text, FEATURE_COLOR
+from models.terrain.geometry import FEATURE_COLOR, GROUND_RUNOUT, add_box, add_ground_slab, in_memory_mesh, obj_text
 from models.terrain.noise import FractalNoise
 from models.terrain.params import validate_params
 
@@ -54,7 +54,7 @@ class HillyConfig:
     """Height-field cells per side (rounded). Table U(50, 100), nominal 50."""
     seed: int = 0
     """Seed of the noise lattice."""
-    tile_size: float = 4.0
+    tile_size: float = 8.0
     """Side of the square hill tile, m."""
     base_frequency: float = 0.5
     """Frequency of the first octave, 1/m (hill spacing about 2 m)."""
@@ -84,7 +84,7 @@ class HillyConfig:
 
     @property
     def cells(self) -> int:
-        return int(round(self.num_samples))
+        return round(self.num_samples)
 
 
 def _smoothstep(t: np.ndarray) -> np.ndarray:
@@ -149,7 +149,7 @@ class HillyTerrain(Terrain):
         r = np.max(np.abs(xy), axis=1)
         blend = max(c.blend, 1e-9)
         fade = _smoothstep((r - c.spawn_half_width) / blend) * _smoothstep((self.half - blend - r) / blend)
-        return c.z_scale * 0.5 * (self._noise(xy) + 1.0) * fade
+        return c.z_scale * 0.5 * (self._noise(xy) + self._noise.amplitude()) * fade
 
     def height(self, xy: np.ndarray) -> np.ndarray:
         xy = np.asarray(xy, float).reshape(-1, 2)
@@ -217,7 +217,7 @@ class HillyTerrain(Terrain):
         bottom = np.array([[-h, -h], [h, -h], [h, h], [-h, h]], float)
         verts = np.vstack([top, np.column_stack([bottom, np.full(4, -COLUMN_DEPTH_BELOW_GROUND)])])
         border = np.concatenate([idx[:, 0], idx[-1, 1:], idx[-2::-1, -1], idx[0, -2:0:-1]])
-        corner_of = lambda k: base + int(np.argmin(np.sum((bottom - top[k, :2]) ** 2, axis=1)))  # noqa: E731
+        corner_of = lambda k: base + int(np.argmin(np.sum((bottom - top[k, :2]) ** 2, axis=1)))
         walls = []
         for k0, k1 in zip(border, np.roll(border, -1)):
             c0, c1 = corner_of(k0), corner_of(k1)
@@ -248,5 +248,5 @@ class HillyTerrain(Terrain):
         plant.RegisterVisualGeometry(plant.world_body(), X, shape, f"{prefix}_hills_visual", FEATURE_COLOR)
 
     def add_to_plant(self, plant) -> None:
-        add_half_space(plant, f"{self.name}_ground", 0.0, self.mu)
+        add_ground_slab(plant, f"{self.name}_ground", self.footprint_half_extent() + GROUND_RUNOUT, self.mu)
         self.add_features_to_plant(plant, np.zeros(2), self.name)

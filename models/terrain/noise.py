@@ -5,7 +5,9 @@ node, blended with the quintic fade 6t^5 - 15t^4 + 10t^3 (C2-smooth). The
 fractal sums octaves o = 0, 1, ... with frequency lacunarity^o and amplitude
 gain^o; a fractional octave count weights the last octave by its fraction,
 so the height field changes continuously with the parameter (octaves = 0 is
-flat). The sum is divided by the total amplitude, so it stays in [-1, 1].
+flat). The sum is divided by the total amplitude of the ceil(octaves) octaves,
+so it stays in [-a, a] with a = `amplitude()` (1 for whole octave counts,
+less while the first octave is fading in, 0 for no octaves).
 """
 
 from __future__ import annotations
@@ -40,12 +42,20 @@ class FractalNoise:
         top = v[x0, y1] * (1 - f[:, 0]) + v[x1, y1] * f[:, 0]
         return bottom * (1 - f[:, 1]) + top * f[:, 1]
 
+    def _weights(self) -> np.ndarray:
+        o = np.arange(math.ceil(self.octaves))
+        return np.minimum(1.0, self.octaves - o) * self.gain**o
+
+    def amplitude(self) -> float:
+        """Bound a of |noise|: the weight of the octaves present relative to whole octaves."""
+        w = self._weights()
+        full = np.sum(self.gain ** np.arange(len(w)))
+        return float(np.sum(w) / full) if len(w) else 0.0
+
     def __call__(self, xy: np.ndarray) -> np.ndarray:
         xy = np.asarray(xy, float).reshape(-1, 2)
+        w = self._weights()
         total = np.zeros(xy.shape[0])
-        weight = 0.0
-        for o in range(math.ceil(self.octaves)):
-            w = min(1.0, self.octaves - o) * self.gain**o
-            total += w * self._octave(o, xy * self.base_frequency * self.lacunarity**o)
-            weight += w
-        return total / weight if weight > 0 else total
+        for o, weight in enumerate(w):
+            total += weight * self._octave(o, xy * self.base_frequency * self.lacunarity**o)
+        return total / np.sum(self.gain ** np.arange(len(w))) if len(w) else total

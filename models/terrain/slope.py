@@ -1,28 +1,27 @@
-"""Slopes: a square frustum (ramps on four sides up to a flat plateau), tiled 3 x 3.
+"""Slopes: a square pyramid of ramps up to a flat plateau, tiled 3 x 3.
 
 Profile (Chebyshev distance r from the tile centre): a plateau at
 ``max_height`` of half width ``spawn_half_width + plateau_steps * step_size``,
-then a planar ramp down to the ground over ``ramp_steps * step_size``
-(``ramp_steps`` = 10 by default, so the gradient is max_height / (10 step_size):
-at most 0.3 / 1.0 = 16.7 degrees over the table, 1.4 mm per 4 cm step nominal).
+then ramps down to the ground over ``ramp_steps * step_size`` (``ramp_steps``
+= 10 by default, so the gradient is max_height / (10 step_size): at most
+0.3 / 1.0 = 16.7 degrees over the table, 0.14 degrees nominal).
 
-Geometry: each tile is one Drake ``Convex`` (the frustum with a 5 cm skirt
-below ground). A frustum is convex, so the convex hull Drake uses for point
-contact is the exact shape, and the height function (the minimum of the four
-ramp planes and the plateau) matches it exactly — no stepped approximation.
+Geometry: the ramp is a stepped pyramid of ``terraces`` concentric boxes
+(default 40: risers of max_height / 40 <= 7.5 mm, less than a foot radius, so
+feet roll over them as over a slope). ``height()`` is that exact terraced
+profile. A single Drake ``Convex`` frustum would be the exact smooth ramp, but
+Drake's sphere-convex penetration on such flat polytopes is wrong near the
+ramp foot (measured: 14.5 mm depth reported for a 0.5 mm penetration, the
+sideways escape instead of the normal one), and pyramid faces meet on
+diagonals that rotated boxes cannot reproduce.
 """
-
-from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
 
-from models.terrain.geometry import add_convex
 from models.terrain.params import validate_params
-from models.terrain.tiled import PyramidTileTerrain
-
-SKIRT_DEPTH = 0.05
+from models.terrain.tiled import PyramidTileTerrain, add_stepped_pyramid, stepped_pyramid_height
 
 
 @dataclass(kw_only=True)
@@ -39,6 +38,8 @@ class SlopeConfig:
     """Coulomb friction of the whole terrain. Table U(0.10, 1.50), nominal 0.70."""
     ramp_steps: float = 10.0
     """Ramp run in step sizes (not in the table)."""
+    terraces: int = 40
+    """Boxes that approximate the ramp (not in the table)."""
     spawn_half_width: float = 0.6
     """Half side of the flat spawn area on the centre plateau, m."""
     tile_gap: float = 0.3
@@ -48,6 +49,8 @@ class SlopeConfig:
         validate_params("slope", self)
         if not (np.isfinite(self.ramp_steps) and 1.0 <= self.ramp_steps <= 100.0):
             raise ValueError(f"slope terrain ramp_steps: must be in [1, 100], got {self.ramp_steps!r}")
+        if not (isinstance(self.terraces, int) and 1 <= self.terraces <= 200):
+            raise ValueError(f"slope terrain terraces: must be an integer in [1, 200], got {self.terraces!r}")
         if not (np.isfinite(self.spawn_half_width) and 0.2 <= self.spawn_half_width <= 5.0):
             raise ValueError(f"slope terrain spawn_half_width: must be in [0.2, 5] m, got {self.spawn_half_width!r}")
         if not (np.isfinite(self.tile_gap) and 0.0 <= self.tile_gap <= 5.0):
@@ -61,6 +64,10 @@ class SlopeConfig:
     def ramp_run(self) -> float:
         return self.ramp_steps * self.step_size
 
+    @property
+    def tread(self) -> float:
+        return self.ramp_run / self.terraces
+
 
 class SlopeTerrain(PyramidTileTerrain):
     name = "slope"
@@ -68,18 +75,14 @@ class SlopeTerrain(PyramidTileTerrain):
     def __init__(self, config: SlopeConfig | None = None):
         self.config = SlopeConfig() if config is None else config
         c = self.config
-        super().__init__(c.friction, c.plateau_half_width + c.ramp_run, c.tile_gap)
+        # The top box is the plateau; terraces - 1 treads reach out to the ramp's foot.
+        super().__init__(c.friction, c.plateau_half_width + (c.terraces - 1) * c.tread, c.tile_gap)
 
     def profile(self, r: np.ndarray) -> np.ndarray:
         c = self.config
-        return c.max_height * np.clip((self.tile_half_width - r) / c.ramp_run, 0.0, 1.0)
-
-    def frustum_vertices(self) -> np.ndarray:
-        """Vertices (12, 3) of one tile's convex solid, tile-centred."""
-        a, p, h = self.tile_half_width, self.config.plateau_half_width, self.config.max_height
-        square = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], float)
-        rings = [(a, -SKIRT_DEPTH), (a, 0.0), (p, h)]
-        return np.vstack([np.column_stack([half * square, np.full(4, z)]) for half, z in rings])
+        return stepped_pyramid_height(r, c.plateau_half_width, c.tread, c.terraces, c.max_height / c.terraces)
 
     def add_tile_to_plant(self, plant, center_xy: np.ndarray, prefix: str) -> None:
-        add_convex(plant, f"{prefix}_frustum", self.frustum_vertices(), center_xy, self.config.friction)
+        c = self.config
+        add_stepped_pyramid(plant, prefix, center_xy, c.plateau_half_width, c.tread, c.terraces,
+                            c.max_height / c.terraces, c.friction)

@@ -7,17 +7,13 @@ is the spawn area (the robot spawns on it and first walks down). Boxes reach
 down below z = 0 into the ground plane, so there are no cracks.
 """
 
-from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
 
-from models.terrain.geometry import add_box
 from models.terrain.params import validate_params
-from models.terrain.tiled import PyramidTileTerrain
-
-BOX_DEPTH_BELOW_GROUND = 0.05
+from models.terrain.tiled import PyramidTileTerrain, add_stepped_pyramid, stepped_pyramid_height
 
 
 @dataclass(kw_only=True)
@@ -46,7 +42,7 @@ class StairsConfig:
 
     @property
     def steps(self) -> int:
-        return max(1, int(round(self.num_steps)))
+        return max(1, round(self.num_steps))
 
     @property
     def step_height(self) -> float:
@@ -63,17 +59,9 @@ class StairsTerrain(PyramidTileTerrain):
 
     def profile(self, r: np.ndarray) -> np.ndarray:
         c = self.config
-        n = c.steps
-        # Number of boxes whose footprint strictly contains the point: box k contains it
-        # when spawn_half_width + (n - k) * step_size > r.
-        count = np.clip(np.ceil(n - (r - c.spawn_half_width) / c.step_size) - 1, 0, n)
-        return count * c.step_height
+        return stepped_pyramid_height(r, c.spawn_half_width, c.step_size, c.steps, c.step_height)
 
     def add_tile_to_plant(self, plant, center_xy: np.ndarray, prefix: str) -> None:
         c = self.config
-        for k in range(1, c.steps + 1):
-            half = c.spawn_half_width + (c.steps - k) * c.step_size
-            top = k * c.step_height
-            size = [2 * half, 2 * half, top + BOX_DEPTH_BELOW_GROUND]
-            center = [center_xy[0], center_xy[1], (top - BOX_DEPTH_BELOW_GROUND) / 2]
-            add_box(plant, f"{prefix}_step{k}", center, size, c.friction)
+        add_stepped_pyramid(plant, prefix, center_xy, c.spawn_half_width, c.step_size, c.steps, c.step_height,
+                            c.friction)

@@ -14,9 +14,27 @@ from abc import abstractmethod
 import numpy as np
 
 from models.terrain.base import Terrain
-from models.terrain.geometry import add_half_space
+from models.terrain.geometry import GROUND_RUNOUT, add_box, add_ground_slab
 
 TILE_REPEATS = 3  # the paper's 3 x 3 replication
+
+
+def stepped_pyramid_height(r: np.ndarray, top_half_width: float, tread: float, steps: int, rise: float) -> np.ndarray:
+    """Height at Chebyshev distance `r` of `steps` concentric boxes: box k (1..steps, outside in)
+    has half width ``top_half_width + (steps - k) * tread`` and top ``k * rise``."""
+    # Box k strictly contains the point when top_half_width + (steps - k) * tread > r.
+    count = np.clip(np.ceil(steps - (r - top_half_width) / tread) - 1, 0, steps)
+    return count * rise
+
+
+def add_stepped_pyramid(plant, prefix: str, center_xy, top_half_width: float, tread: float, steps: int,
+                        rise: float, mu: float, depth_below_ground: float = 0.05) -> None:
+    """The boxes of `stepped_pyramid_height`, reaching `depth_below_ground` into the ground (no cracks)."""
+    for k in range(1, steps + 1):
+        half = top_half_width + (steps - k) * tread
+        top = k * rise
+        center = [center_xy[0], center_xy[1], (top - depth_below_ground) / 2]
+        add_box(plant, f"{prefix}_step{k}", center, [2 * half, 2 * half, top + depth_below_ground], mu)
 
 
 class PyramidTileTerrain(Terrain):
@@ -63,5 +81,5 @@ class PyramidTileTerrain(Terrain):
             self.add_tile_to_plant(plant, offset + c, f"{prefix}_tile{k}")
 
     def add_to_plant(self, plant) -> None:
-        add_half_space(plant, f"{self.name}_ground", 0.0, self.mu)
+        add_ground_slab(plant, f"{self.name}_ground", self.footprint_half_extent() + GROUND_RUNOUT, self.mu)
         self.add_features_to_plant(plant, np.zeros(2), self.name)
