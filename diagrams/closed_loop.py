@@ -8,18 +8,33 @@ the privileged (critic) observation. Exported outputs: ``robot_state``,
 ``actor_observation``, ``critic_observation``, ``velocity_estimate``,
 ``morphology_estimate``, ``observation_history``, ``heightmap``,
 ``heightmap_noisy``, ``contact_results``.
+
+Joint control (``joint_controller``):
+
+- ``"plant_pd"`` (default, fastest): the plant's built-in PD at the physics rate.
+- ``"pd"``: the JointPdController LeafSystem on a torque-controlled plant, evaluated at
+  every physics step (hardware-like, same torques as the plant PD for the same inputs).
+- ``"actuator_net"``: the ActuatorNetwork (shipped SEA-trained net) replacing the PD with
+  probability ``actuator_net_probability`` per episode, else the analytic PD.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+import dataclasses
+
+import numpy as np
 from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import MatrixGain
 
 from diagrams.controller import make_controller
 from diagrams.simulation import SimulationConfig, SimulationDiagram, make_simulation_diagram
 from models.heightmap_grid import scan_grid_for
+from systems.actuator_net_model import DEFAULT_CHECKPOINT, load_actuator_net
+from systems.actuator_network import ActuatorNetwork
 from systems.heightmap_sensor import HeightmapSensor, HeightmapSensorConfig
+from systems.joint_pd_controller import JointPdController
 from systems.privileged_observation import PrivilegedObservation
 from systems.proprioception import RobotStateToProprioception
 from systems.variants import variant as get_variant
@@ -34,6 +49,7 @@ class ClosedLoop:
     command_source: VelocityCommandSource
     heightmap_sensor: HeightmapSensor
     variant_name: str
+    joint_controller: str = "plant_pd"
 
     def set_initial_state(self, root_context, seed: int = 0) -> None:
         """Spawn the robot and seed this episode's command and scan streams."""
@@ -44,9 +60,13 @@ class ClosedLoop:
 
 def make_closed_loop(morphology, networks, variant_name: str, terrain=None, config: SimulationConfig | None = None,
                      command_ranges: CommandRanges | None = None, sensor_config: HeightmapSensorConfig | None = None,
-                     stochastic: bool = False, seed: int = 0, meshcat=None) -> ClosedLoop:
+                     stochastic: bool = False, seed: int = 0, meshcat=None, joint_controller: str = "plant_pd",
+                     actuator_net_probability: float = 1.0) -> ClosedLoop:
     v = get_variant(variant_name)
+    if joint_controller not in JOINT_CONTROLLERS:
+        raise ValueError(f"joint_controller: must be one of {JOINT_CONTROLLERS}, got {joint_controller!r}")
     config = SimulationConfig() if config is None else config
+    config = dataclasses.replace(config, pd_in_plant=joint_controller == "plant_pd")
     sim = make_simulation_diagram(morphology, config, terrain, meshcat)
     builder = DiagramBuilder()
     builder.AddNamedSystem("simulation", sim.diagram)
@@ -67,8 +87,24 @@ def make_closed_loop(morphology, networks, variant_name: str, terrain=None, conf
     builder.Connect(commands.get_output_port(), controller.GetInputPort("velocity_command"))
     if v.actor_heightmap:
         builder.Connect(sensor.GetOutputPort("heightmap_noisy"), controller.GetInputPort("heightmap_noisy"))
-    builder.Connect(controller.GetOutputPort("joint_position_command"),
-                    sim.diagram.GetInputPort("joint_position_command"))
+    if joint_controller == "plant_pd":
+        builder.Connect(controller.GetOutputPort("joint_position_command"),
+                        sim.diagram.GetInputPort("joint_position_command"))
+    else:
+        torque = builder.AddNamedSystem(
+            "joint_torque_controller", _torque_controller(joint_controller, morphology, config,
+                                                          actuator_net_probability, seed))
+        q_rows, qd_rows = np.zeros((12, 37)), np.zeros((12, 37))
+        q_rows[:, 7:19], qd_rows[:, 25:37] = np.eye(12), np.eye(12)
+        select_q = builder.AddNamedSystem("select_joint_positions", MatrixGain(q_rows))
+        select_qd = builder.AddNamedSystem("select_joint_velocities", MatrixGain(qd_rows))
+        builder.Connect(state, select_q.get_input_port())
+        builder.Connect(state, select_qd.get_input_port())
+        builder.Connect(select_q.get_output_port(), torque.GetInputPort("joint_positions"))
+        builder.Connect(select_qd.get_output_port(), torque.GetInputPort("joint_velocities"))
+        builder.Connect(controller.GetOutputPort("joint_position_command"),
+                        torque.GetInputPort("joint_position_command"))
+        builder.Connect(torque.GetOutputPort("joint_torques"), sim.diagram.GetInputPort("joint_torques"))
     builder.Connect(state, critic.GetInputPort("robot_state"))
     builder.Connect(controller.GetOutputPort("observation"), critic.GetInputPort("observation"))
     builder.Connect(sim.diagram.GetOutputPort("body_poses"), critic.GetInputPort("body_poses"))
@@ -87,4 +123,14 @@ def make_closed_loop(morphology, networks, variant_name: str, terrain=None, conf
     builder.ExportOutput(sensor.GetOutputPort("heightmap_noisy"), "heightmap_noisy")
     diagram = builder.Build()
     diagram.set_name(f"closed_loop_{variant_name}_{morphology.name}")
-    return ClosedLoop(diagram, sim, controller, commands, sensor, variant_name)
+    return ClosedLoop(diagram, sim, controller, commands, sensor, variant_name, joint_controller)
+
+
+JOINT_CONTROLLERS = ("plant_pd", "pd", "actuator_net")
+
+
+def _torque_controller(kind: str, morphology, config: SimulationConfig, probability: float, seed: int):
+    if kind == "pd":
+        return JointPdController(morphology)
+    return ActuatorNetwork(load_actuator_net(DEFAULT_CHECKPOINT), morphology, time_step=config.time_step,
+                           replacement_probability=probability, seed=seed)

@@ -7,8 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from systems.contacts import summarize_contacts
 from models.kinematics import nominal_standing_height
+from systems.contacts import summarize_contacts
 
 
 @dataclass(frozen=True)
@@ -35,7 +35,7 @@ class RunStats:
 
 def tilt_deg(quat_wxyz: np.ndarray) -> float:
     """Angle between the base z axis and the world z axis, degrees."""
-    w, x, y, _ = quat_wxyz / np.linalg.norm(quat_wxyz)
+    _, x, y, _ = quat_wxyz / np.linalg.norm(quat_wxyz)
     return float(np.degrees(np.arccos(np.clip(1.0 - 2.0 * (x * x + y * y), -1.0, 1.0))))
 
 

@@ -14,9 +14,9 @@ from models.morphology import LEG_NAMES, Morphology
 from models.sdf import morphology_to_sdf
 
 
-def add_morphology(plant: MultibodyPlant, morphology: Morphology) -> ModelInstanceIndex:
-    """Parse the morphology's SDFormat into `plant` (before Finalize)."""
-    (instance,) = Parser(plant).AddModelsFromString(morphology_to_sdf(morphology), "sdf")
+def add_morphology(plant: MultibodyPlant, morphology: Morphology, pd_in_plant: bool = True) -> ModelInstanceIndex:
+    """Parse the morphology's SDFormat into `plant` (before Finalize); see models.sdf for `pd_in_plant`."""
+    (instance,) = Parser(plant).AddModelsFromString(morphology_to_sdf(morphology, pd_in_plant), "sdf")
     return instance
 
 
@@ -33,7 +33,7 @@ class RobotIndices:
     foot_geometry_by_leg: tuple  # foot collision GeometryId per leg, LEG_NAMES order
 
     @classmethod
-    def of(cls, plant: MultibodyPlant, scene_graph: SceneGraph, instance: ModelInstanceIndex) -> "RobotIndices":
+    def of(cls, plant: MultibodyPlant, scene_graph: SceneGraph, instance: ModelInstanceIndex) -> RobotIndices:
         inspector = scene_graph.model_inspector()
         feet, robot, by_name = set(), set(), {}
         for b in plant.GetBodyIndices(instance):

@@ -4,6 +4,8 @@ Exported ports (stable names; the controller and hardware Diagrams use the same)
 
 - input ``joint_position_command`` (12): PD targets q_des in JOINT_NAMES order.
 - input ``joint_torque_feedforward`` (12): added to the PD torque (optional; 0 when unconnected).
+- with ``SimulationConfig.pd_in_plant = False`` instead: input ``joint_torques`` (12), the
+  torque-controlled plant's actuation.
 - output ``robot_state`` (37): the robot's plant state — base quaternion wxyz (4), base
   position (3), joint positions (12), base angular velocity in world (3), base linear
   velocity in world (3), joint velocities (12).
@@ -47,6 +49,10 @@ class SimulationConfig:
     """SAP-family approximation: lagged, similar or sap (TAMSI is deprecated in Drake)."""
     spawn_clearance: float = 0.002
     """Gap between the lowest foot and the ground at spawn, m."""
+    pd_in_plant: bool = True
+    """Run the joint PD inside the plant at the physics rate (the fast default). False: the plant is
+    torque controlled through the ``joint_torques`` input (for the JointPdController or
+    ActuatorNetwork LeafSystems)."""
 
     def __post_init__(self):
         if not (np.isfinite(self.time_step) and 0 < self.time_step <= 0.02):
@@ -115,16 +121,20 @@ def make_simulation_diagram(
     terrain = FlatTerrain() if terrain is None else terrain
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlant(_plant_config(config), builder)
-    instance = add_morphology(plant, morphology)
+    instance = add_morphology(plant, morphology, pd_in_plant=config.pd_in_plant)
     terrain.add_to_plant(plant)
     plant.Finalize()
 
-    # q_des -> desired state [q_des, 0]: the PD's derivative term then damps q-dot.
-    to_desired_state = builder.AddSystem(MatrixGain(np.vstack([np.eye(NUM_JOINTS), np.zeros((NUM_JOINTS, NUM_JOINTS))])))
-    to_desired_state.set_name("joint_position_command_to_desired_state")
-    builder.Connect(to_desired_state.get_output_port(), plant.get_desired_state_input_port(instance))
-    builder.ExportInput(to_desired_state.get_input_port(), "joint_position_command")
-    builder.ExportInput(plant.get_actuation_input_port(instance), "joint_torque_feedforward")
+    if config.pd_in_plant:
+        # q_des -> desired state [q_des, 0]: the PD's derivative term then damps q-dot.
+        to_desired_state = builder.AddSystem(
+            MatrixGain(np.vstack([np.eye(NUM_JOINTS), np.zeros((NUM_JOINTS, NUM_JOINTS))])))
+        to_desired_state.set_name("joint_position_command_to_desired_state")
+        builder.Connect(to_desired_state.get_output_port(), plant.get_desired_state_input_port(instance))
+        builder.ExportInput(to_desired_state.get_input_port(), "joint_position_command")
+        builder.ExportInput(plant.get_actuation_input_port(instance), "joint_torque_feedforward")
+    else:
+        builder.ExportInput(plant.get_actuation_input_port(instance), "joint_torques")
     builder.ExportOutput(plant.get_state_output_port(instance), "robot_state")
     builder.ExportOutput(plant.get_contact_results_output_port(), "contact_results")
     builder.ExportOutput(scene_graph.get_query_output_port(), "query_object")

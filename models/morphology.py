@@ -141,7 +141,7 @@ class Morphology:
         return dataclasses.asdict(self)
 
     @classmethod
-    def from_dict(cls, data: dict) -> "Morphology":
+    def from_dict(cls, data: dict) -> Morphology:
         if not isinstance(data, dict):
             raise MorphologyError(f"morphology: expected a mapping of fields, got {type(data).__name__}")
         known = {f.name for f in dataclasses.fields(cls)}
@@ -165,7 +165,7 @@ class Morphology:
         tmp.replace(path)
 
     @classmethod
-    def load_yaml(cls, path: str | Path) -> "Morphology":
+    def load_yaml(cls, path: str | Path) -> Morphology:
         with open(path) as f:
             data = yaml.safe_load(f)
         return cls.from_dict(data)

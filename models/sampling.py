@@ -64,7 +64,7 @@ def sample_morphology(
         return float(rng.uniform(1 - sr * half_width, 1 + sr * half_width))
 
     s_hip = factor(c.hip_position)
-    vec = lambda v, s: (np.asarray(v) * s).tolist()  # noqa: E731
+    vec = lambda v, s: (np.asarray(v) * s).tolist()
     base_size = np.asarray(reference.base_size) * np.array([s_hip, s_hip, 1.0])
     kp_f, kd_f, tau_f = factor(c.pd_gain), factor(c.pd_gain), factor(c.torque_limit)
     return dataclasses.replace(

@@ -23,9 +23,9 @@ from pydrake.math import RigidTransform
 from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from systems.contacts import summarize_contacts
 from models.descriptor import descriptor
 from models.morphology import LEG_NAMES
+from systems.contacts import summarize_contacts
 from systems.proprioception import ROBOT_STATE_SIZE, quaternion_to_rotation
 from systems.variants import HEIGHTMAP_SIZE, PROPRIO_OBS_SIZE
 

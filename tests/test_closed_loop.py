@@ -61,3 +61,19 @@ def test_checkpoint_loads_into_the_controller(tmp_path):
     assert not np.allclose(outputs[0], qn)  # the policy acted
     with pytest.raises(Exception, match="ppal"):
         load_checkpoint(path, expected_variant="moral_blind")
+
+
+@pytest.mark.parametrize("joint_controller", ["pd", "actuator_net"])
+def test_torque_level_joint_controllers_in_the_loop(joint_controller):
+    """The LeafSystem PD (or the actuator net) drives a torque-controlled plant in closed loop."""
+    loop = make_closed_loop(reference_robot("anymal_c"), make_networks("moral_plus", seed=0), "moral_plus",
+                            joint_controller=joint_controller)
+    d = loop.diagram
+    assert d.HasSubsystemNamed("joint_torque_controller")
+    context = d.CreateDefaultContext()
+    loop.set_initial_state(context, seed=1)
+    Simulator(d, context).AdvanceTo(1.0)
+    x = d.GetOutputPort("robot_state").Eval(context)
+    assert np.all(np.isfinite(x))
+    assert x[6] > 0.3  # the base is still up after a second of untrained control
+

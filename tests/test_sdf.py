@@ -9,7 +9,6 @@ from models.morphology import JOINT_NAMES, LEG_NAMES
 from models.reference_robots import REFERENCE_ROBOTS, reference_robot
 from models.sdf import morphology_to_sdf
 
-
 _KEEP_ALIVE = []  # the plant holds a raw pointer to its SceneGraph
 
 

@@ -3,9 +3,9 @@ import pytest
 from pydrake.systems.analysis import Simulator
 
 from diagrams.admission import stand_test
-from systems.contacts import summarize_contacts
 from diagrams.simulation import SimulationConfig, make_simulation_diagram
 from models.reference_robots import REFERENCE_ROBOTS, reference_robot
+from systems.contacts import summarize_contacts
 
 
 def test_port_names_are_stable():
