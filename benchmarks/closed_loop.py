@@ -13,46 +13,16 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from pydrake.multibody.plant import AddMultibodyPlant
-from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource
 
-from benchmarks.common import machine, median_seconds, parser, report
+from benchmarks.common import machine, parser, report
+from benchmarks.sim_rate import bare_plant, timed_control_rate
 from diagrams.closed_loop import make_closed_loop
 from diagrams.controller import make_controller
-from diagrams.plant_setup import add_morphology
-from diagrams.simulation import SimulationConfig, _plant_config, make_simulation_diagram
-from diagrams.standing import standing_joint_targets
+from diagrams.simulation import SimulationConfig, make_simulation_diagram
 from models.reference_robots import reference_robot
 from models.terrain.factory import make_terrain
 from systems.joint_pd_controller import JointPdController
 from systems.networks import make_networks
-
-CONTROL_PERIOD = 0.01
-
-
-def _rate(diagram, set_state, seconds, repeats) -> float:
-    def once():
-        context = diagram.CreateDefaultContext()
-        set_state(context)
-        simulator = Simulator(diagram, context)
-        simulator.Initialize()
-        simulator.AdvanceTo(seconds)
-
-    once()
-    return (seconds / CONTROL_PERIOD) / median_seconds(once, repeats)
-
-
-def _bare(morphology, terrain, config):
-    builder = DiagramBuilder()
-    plant, _ = AddMultibodyPlant(_plant_config(config), builder)
-    instance = add_morphology(plant, morphology)
-    terrain.add_to_plant(plant)
-    plant.Finalize()
-    source = builder.AddSystem(ConstantVectorSource(np.concatenate([standing_joint_targets(morphology), np.zeros(12)])))
-    builder.Connect(source.get_output_port(), plant.get_desired_state_input_port(instance))
-    return builder.Build(), plant, instance
 
 
 def controller_tick_us(morphology, networks, ticks: int) -> dict:
@@ -95,10 +65,10 @@ def main(argv=None) -> None:
     rows = {}
     for name, terrain in terrains.items():
         loop = make_closed_loop(m, networks, "ppal", terrain, config)
-        closed = _rate(loop.diagram, lambda c, loop=loop: loop.set_initial_state(c, seed=0), args.seconds, args.repeats)
-        diagram, plant, instance = _bare(m, terrain, config)
+        closed = timed_control_rate(loop.diagram, lambda c, loop=loop: loop.set_initial_state(c, seed=0), args.seconds, args.repeats)
+        diagram, plant, instance = bare_plant(m, config, terrain)
         q0 = make_simulation_diagram(m, config, terrain).spawn_positions()
-        bare = _rate(diagram, lambda c, d=diagram, pl=plant, i=instance, q=q0:
+        bare = timed_control_rate(diagram, lambda c, d=diagram, pl=plant, i=instance, q=q0:
                      pl.SetPositions(pl.GetMyMutableContextFromRoot(c), i, q), args.seconds, args.repeats)
         rows[name] = {"closed_loop_steps_per_s": closed, "bare_plant_steps_per_s": bare, "ratio": closed / bare}
     report({"benchmark": "closed_loop", "variant": "ppal", "robot": args.robot, "terrains": rows,

@@ -25,7 +25,8 @@ from models.terrain.base import FlatTerrain
 CONTROL_PERIOD = 0.01
 
 
-def _timed_rate(diagram, set_state, seconds: float, repeats: int) -> float:
+def timed_control_rate(diagram, set_state, seconds: float, repeats: int) -> float:
+    """Control steps/s of `diagram` from a context prepared by `set_state` (median of `repeats`)."""
     def once():
         context = diagram.CreateDefaultContext()
         set_state(context)
@@ -37,11 +38,12 @@ def _timed_rate(diagram, set_state, seconds: float, repeats: int) -> float:
     return (seconds / CONTROL_PERIOD) / median_seconds(once, repeats)
 
 
-def bare_plant(morphology, config: SimulationConfig):
+def bare_plant(morphology, config: SimulationConfig, terrain=None):
+    """A MultibodyPlant of the same model and terrain, PD targets from a ConstantVectorSource."""
     builder = DiagramBuilder()
     plant, _ = AddMultibodyPlant(_plant_config(config), builder)
     instance = add_morphology(plant, morphology)
-    FlatTerrain().add_to_plant(plant)
+    (FlatTerrain() if terrain is None else terrain).add_to_plant(plant)
     plant.Finalize()
     desired = np.concatenate([standing_joint_targets(morphology), np.zeros(12)])
     source = builder.AddSystem(ConstantVectorSource(desired))
@@ -65,14 +67,14 @@ def main(argv=None) -> None:
             sim.set_spawn_state(context)
             sim.diagram.GetInputPort("joint_position_command").FixValue(context, targets)
 
-        ours = _timed_rate(sim.diagram, set_ours, args.seconds, args.repeats)
+        ours = timed_control_rate(sim.diagram, set_ours, args.seconds, args.repeats)
         diagram, plant, instance = bare_plant(m, config)
         q0 = sim.spawn_positions()
 
         def set_bare(context, diagram=diagram, plant=plant, instance=instance, q0=q0):
             plant.SetPositions(plant.GetMyMutableContextFromRoot(context), instance, q0)
 
-        bare = _timed_rate(diagram, set_bare, args.seconds, args.repeats)
+        bare = timed_control_rate(diagram, set_bare, args.seconds, args.repeats)
         rows[name] = {"diagram_steps_per_s": ours, "bare_plant_steps_per_s": bare, "ratio": ours / bare}
     report({"benchmark": "sim_rate", "control_period_s": CONTROL_PERIOD, "time_step_s": config.time_step,
             "simulated_seconds_per_run": args.seconds, "repeats": args.repeats, "robots": rows,

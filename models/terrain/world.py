@@ -86,7 +86,11 @@ class TerrainWorld(Terrain):
         return self._dispatch(xy, "friction", FlatTerrain().mu)
 
     def footprint_half_extent(self) -> float:
-        raise NotImplementedError("a TerrainWorld is not tileable")
+        """Half side of the square that holds every tile (what a render should show)."""
+        return float(max(self.columns, self.rows) * self.pitch)
+
+    def add_features_to_plant(self, plant, offset_xy, prefix: str) -> None:
+        raise TypeError("a TerrainWorld cannot be placed inside another TerrainWorld")
 
     def add_to_plant(self, plant) -> None:
         grid_half = max(self.columns, self.rows) * self.pitch
