@@ -19,7 +19,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from benchmarks.common import machine, median_seconds, parser, report
-from diagrams.plant_setup import nominal_positions
+from benchmarks.sim_rate import timed_control_rate
 from diagrams.simulation import SimulationConfig, make_simulation_diagram
 from diagrams.standing import standing_joint_targets
 from models.heightmap_grid import scan_grid_for
@@ -64,13 +64,6 @@ def _standing_rate(sim, seconds: float, repeats: int, compliant_feet: bool = Fal
     return {"control_steps_per_s": rate, **final}
 
 
-def _set_robot(sim, root_context, positions) -> None:
-    """Robot at `positions`, at rest, in a Diagram that contains `sim.diagram`."""
-    plant_context = sim.plant.GetMyMutableContextFromRoot(root_context)
-    sim.plant.SetPositions(plant_context, sim.model_instance, positions)
-    sim.plant.SetVelocities(plant_context, sim.model_instance, np.zeros(sim.plant.num_velocities(sim.model_instance)))
-
-
 def _timed_build(make):
     start = time.perf_counter()
     sim = make()
@@ -93,52 +86,45 @@ def _scan_us(terrain, morphology, n: int = 2000) -> float:
     return (time.perf_counter() - start) / n * 1e6
 
 
-def _rate_with_sensor(morphology, terrain, seconds: float, repeats: int) -> float:
-    """Standing rate with the HeightmapSensor wired to robot_state (its 100 Hz tick in the loop)."""
-    sim = make_simulation_diagram(morphology, terrain=terrain)
+def _with_sensor(sim, terrain, morphology):
+    """(diagram, sensor): the simulation Diagram with a HeightmapSensor on its robot_state."""
     builder = DiagramBuilder()
     plant_diagram = builder.AddSystem(sim.diagram)
     sensor = builder.AddSystem(HeightmapSensor(terrain, scan_grid_for(morphology)))
     builder.Connect(plant_diagram.GetOutputPort("robot_state"), sensor.GetInputPort("robot_state"))
     builder.ExportInput(plant_diagram.GetInputPort("joint_position_command"), "joint_position_command")
-    diagram = builder.Build()
+    return builder.Build(), sensor
+
+
+def _rate_with_sensor(morphology, terrain, seconds: float, repeats: int) -> float:
+    """Standing rate with the HeightmapSensor wired to robot_state (its 100 Hz tick in the loop)."""
+    sim = make_simulation_diagram(morphology, terrain=terrain)
+    diagram, _ = _with_sensor(sim, terrain, morphology)
     targets = standing_joint_targets(morphology)
 
-    def once():
-        context = diagram.CreateDefaultContext()
-        _set_robot(sim, context, sim.spawn_positions())
+    def set_state(context):
+        sim.set_spawn_state(context)
         diagram.GetInputPort("joint_position_command").FixValue(context, targets)
-        simulator = Simulator(diagram, context)
-        simulator.Initialize()
-        simulator.AdvanceTo(seconds)
 
-    once()
-    return (seconds / CONTROL_PERIOD) / median_seconds(once, repeats)
+    return timed_control_rate(diagram, set_state, seconds, repeats)
 
 
 def _reset_costs(morphology, repeats: int) -> dict:
     tiles = [make_terrain(kind, SR, SEED) for kind in TERRAIN_KINDS]
     world = TerrainWorld(tiles)
     sim, world_build_s = _timed_build(lambda: make_simulation_diagram(morphology, terrain=world))
-    builder = DiagramBuilder()
-    plant_diagram = builder.AddSystem(sim.diagram)
-    sensor = builder.AddSystem(HeightmapSensor(world, scan_grid_for(morphology)))
-    builder.Connect(plant_diagram.GetOutputPort("robot_state"), sensor.GetInputPort("robot_state"))
-    builder.ExportInput(plant_diagram.GetInputPort("joint_position_command"), "joint_position_command")
-    diagram = builder.Build()
+    diagram, sensor = _with_sensor(sim, world, morphology)
     context = diagram.CreateDefaultContext()
     diagram.GetInputPort("joint_position_command").FixValue(context, standing_joint_targets(morphology))
     simulator = Simulator(diagram, context)
     sensor_context = sensor.GetMyMutableContextFromRoot(context)
-    h = nominal_standing_height(morphology) + 0.002
     resets = 200
 
     def reset_all():
         for k in range(resets):
             tile = k % len(tiles)
-            xy = world.tile_spawn_xy(tile)
             context.SetTime(0.0)
-            _set_robot(sim, context, nominal_positions(morphology, [xy[0], xy[1], world.tile_spawn_height(tile) + h]))
+            sim.set_spawn_state(context, sim.spawn_positions(world.tile_spawn_xy(tile)))
             sensor.SetEpisodeSeed(sensor_context, k)
             simulator.Initialize()
 

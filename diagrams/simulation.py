@@ -88,14 +88,19 @@ class SimulationDiagram:
     meshcat_visualizer: object = None
     extras: dict = field(default_factory=dict)
 
-    def spawn_positions(self) -> np.ndarray:
-        """Robot positions (19) at the nominal pose over the terrain's spawn point."""
-        xy = self.terrain.spawn_xy()
-        z = self.terrain.spawn_height() + nominal_standing_height(self.morphology) + self.config.spawn_clearance
+    def spawn_positions(self, xy=None) -> np.ndarray:
+        """Robot positions (19) at the nominal pose over world point `xy` (default: the terrain's spawn
+        point; a TerrainWorld tile's `tile_spawn_xy(i)` for a tile reset)."""
+        xy = self.terrain.spawn_xy() if xy is None else np.asarray(xy, float)
+        ground = float(self.terrain.height(xy.reshape(1, 2))[0])
+        z = ground + nominal_standing_height(self.morphology) + self.config.spawn_clearance
         return nominal_positions(self.morphology, [xy[0], xy[1], z])
 
     def set_spawn_state(self, root_context, positions: np.ndarray | None = None) -> None:
-        """Put the robot at `positions` (default: the spawn pose) at rest."""
+        """Put the robot at `positions` (default: the spawn pose) at rest.
+
+        `root_context` is the root of any Diagram that contains this simulation Diagram.
+        """
         plant_context = self.plant.GetMyMutableContextFromRoot(root_context)
         self.plant.SetPositions(plant_context, self.model_instance,
                                 self.spawn_positions() if positions is None else positions)

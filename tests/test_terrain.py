@@ -247,7 +247,6 @@ def test_reset_moves_the_robot_between_world_tiles_without_rebuilding():
     """Feet rest on each tile's spawn ground after a reset by pose alone (within 5 mm)."""
     from pydrake.systems.analysis import Simulator
 
-    from diagrams.plant_setup import nominal_positions
     from diagrams.simulation import make_simulation_diagram
     from diagrams.standing import standing_joint_targets
     from models.kinematics import nominal_standing_height
@@ -262,9 +261,10 @@ def test_reset_moves_the_robot_between_world_tiles_without_rebuilding():
     simulator = Simulator(sim.diagram, context)
     plant_context = sim.plant.GetMyContextFromRoot(context)
     for k in (2, 0, 3, 1):
-        xy, ground = world.tile_spawn_xy(k), world.tile_spawn_height(k)
         context.SetTime(0.0)
-        sim.set_spawn_state(context, nominal_positions(m, [xy[0], xy[1], ground + nominal_standing_height(m) + 0.002]))
+        spawn = sim.spawn_positions(world.tile_spawn_xy(k))
+        assert spawn[6] == pytest.approx(world.tile_spawn_height(k) + nominal_standing_height(m) + 0.002)
+        sim.set_spawn_state(context, spawn)
         simulator.Initialize()
         simulator.AdvanceTo(1.0)
         summary = summarize_contacts(sim.diagram.GetOutputPort("contact_results").Eval(context), sim.indices)
