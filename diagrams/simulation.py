@@ -19,7 +19,7 @@ feet sink about 0.1 mm instead of 5-7 mm with "sap"; DESIGN.md).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
@@ -86,7 +86,6 @@ class SimulationDiagram:
     config: SimulationConfig
     indices: RobotIndices
     meshcat_visualizer: object = None
-    extras: dict = field(default_factory=dict)
 
     def spawn_positions(self, xy=None) -> np.ndarray:
         """Robot positions (19) at the nominal pose over world point `xy` (default: the terrain's spawn

@@ -14,7 +14,6 @@ from __future__ import annotations
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import JacobianWrtVariable
-from pydrake.systems.framework import DiagramBuilder  # noqa: F401  (keeps pydrake.systems loaded)
 
 from diagrams.plant_setup import add_morphology, nominal_positions
 from models.kinematics import nominal_standing_height
