@@ -56,3 +56,14 @@ def make_controller(networks, variant_name: str, nominal_q, control_period: floa
     diagram = builder.Build()
     diagram.set_name(f"controller_{variant_name}")
     return diagram
+
+
+def set_controller_weights(controller, root_context, networks) -> None:
+    """Load `networks` into the estimator and policy of `controller` inside `root_context`.
+
+    The weights are Context parameters (see systems/policy.py), so this is how a
+    rollout worker follows PPO from iteration to iteration without rebuilding.
+    """
+    for name in ("estimator", "policy"):
+        system = controller.GetSubsystemByName(name)
+        system.SetWeights(system.GetMyMutableContextFromRoot(root_context), networks)

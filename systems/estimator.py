@@ -16,9 +16,9 @@ class Estimator(LeafSystem):
 
     Direct feedthrough, no state: both outputs are slices of one network
     evaluation, held in a cache entry so evaluating both ports runs the
-    network once per input change. The weights are a frozen numpy copy of
-    ``networks`` taken at construction (load new weights by building a new
-    system).
+    network once per input or weight change. The weights are an abstract
+    parameter of the Context (numpy normaliser + float32 MLP), initialised from
+    ``networks`` at construction; :meth:`SetWeights` loads new ones.
 
     .. pydrake_system::
 
@@ -36,23 +36,29 @@ class Estimator(LeafSystem):
 
     def __init__(self, networks: ControllerNetworks):
         super().__init__()
-        self._normalize = NumpyNormalizer.from_torch(networks.estimator_normalizer)
-        self._mlp = NumpyMLP.from_torch(networks.estimator.mlp, INFERENCE_DTYPE)
+        self._weights_index = self.DeclareAbstractParameter(
+            AbstractValue.Make(EstimatorWeights.from_networks(networks)))
         self._history_port = self.DeclareVectorInputPort("observation_history", HISTORY_OBS_SIZE)
         self._estimate_cache = self.DeclareCacheEntry(
             description="estimator network output [v*, o_m*]",
             value_producer=ValueProducer(
                 allocate=lambda: AbstractValue.Make(np.zeros(ESTIMATOR_OUTPUT_SIZE)),
                 calc=self.CalcEstimate),
-            prerequisites_of_calc={self._history_port.ticket()})
+            prerequisites_of_calc={self._history_port.ticket(), self.all_parameters_ticket()})
         self.DeclareVectorOutputPort("velocity_estimate", VELOCITY_SIZE, self.CalcVelocityEstimate,
                                      prerequisites_of_calc={self._estimate_cache.ticket()})
         self.DeclareVectorOutputPort("morphology_estimate", DESCRIPTOR_SIZE, self.CalcMorphologyEstimate,
                                      prerequisites_of_calc={self._estimate_cache.ticket()})
 
+    def SetWeights(self, context, networks: ControllerNetworks) -> None:
+        """Load the estimator weights and normaliser of `networks` into `context`."""
+        context.get_mutable_abstract_parameter(self._weights_index).set_value(
+            EstimatorWeights.from_networks(networks))
+
     def CalcEstimate(self, context, cache_value) -> None:
         history = self._history_port.Eval(context)
-        estimate = self._mlp(self._normalize(history)).astype(np.float64)
+        weights = context.get_abstract_parameter(self._weights_index).get_value()
+        estimate = weights.mlp(weights.normalize(history)).astype(np.float64)
         cache_value.set_value(estimate)
 
     def _estimate(self, context) -> np.ndarray:
@@ -63,3 +69,15 @@ class Estimator(LeafSystem):
 
     def CalcMorphologyEstimate(self, context, output: BasicVector) -> None:
         output.SetFromVector(self._estimate(context)[VELOCITY_SIZE:])
+
+
+class EstimatorWeights:
+    """The estimator's normaliser and MLP (float32) as numpy."""
+
+    def __init__(self, normalize: NumpyNormalizer, mlp: NumpyMLP):
+        self.normalize, self.mlp = normalize, mlp
+
+    @classmethod
+    def from_networks(cls, networks: ControllerNetworks) -> "EstimatorWeights":
+        return cls(NumpyNormalizer.from_torch(networks.estimator_normalizer),
+                   NumpyMLP.from_torch(networks.estimator.mlp, INFERENCE_DTYPE))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import EventStatus, LeafSystem
 
 from models.morphology import NUM_JOINTS
@@ -54,7 +55,12 @@ class Policy(LeafSystem):
     [seed, counter] gives independent streams for neighbouring counters; it costs
     about 9 us per update.) The counter advances in both modes.
 
-    The weights are a frozen numpy copy of ``networks`` taken at construction.
+    The weights are a numeric parameter of the Context (an abstract parameter
+    holding a numpy copy of the normaliser, MLP and action std), initialised
+    from ``networks`` at construction. :meth:`SetWeights` loads new weights into
+    one Context, so a rollout worker refreshes its policy every PPO iteration
+    without rebuilding the Diagram, and two Contexts of one Diagram may run
+    different weights.
 
     .. pydrake_system::
 
@@ -93,10 +99,8 @@ class Policy(LeafSystem):
             raise ValueError(f"control_period must be > 0, got {control_period}")
         _check_seed(seed)
         self._stochastic = bool(stochastic)
-        self._normalize = NumpyNormalizer.from_torch(networks.actor_normalizer)
-        self._mlp = NumpyMLP.from_torch(networks.actor.mlp, INFERENCE_DTYPE)
-        self._std = networks.actor.std.detach().cpu().numpy().astype(float)
         obs_size = self._variant.actor_obs_size
+        self._weights_index = self.DeclareAbstractParameter(AbstractValue.Make(ActorWeights.from_networks(networks)))
 
         self._velocity_port = self.DeclareVectorInputPort("velocity_estimate", VELOCITY_SIZE)
         self._observation_port = self.DeclareVectorInputPort("observation", PROPRIO_OBS_SIZE)
@@ -118,6 +122,16 @@ class Policy(LeafSystem):
     def stochastic(self) -> bool:
         return self._stochastic
 
+    def SetWeights(self, context, networks: ControllerNetworks) -> None:
+        """Load the actor weights, normaliser and std of `networks` into `context`."""
+        if networks.variant_name != self._variant.name:
+            raise ValueError(f"networks are for variant {networks.variant_name!r}, this Policy runs "
+                             f"{self._variant.name!r}")
+        context.get_mutable_abstract_parameter(self._weights_index).set_value(ActorWeights.from_networks(networks))
+
+    def GetWeights(self, context) -> "ActorWeights":
+        return context.get_abstract_parameter(self._weights_index).get_value()
+
     def set_seed(self, context, seed: int) -> None:
         """Start a new noise stream in `context`: seed `seed`, counter 0."""
         _check_seed(seed)
@@ -133,16 +147,30 @@ class Policy(LeafSystem):
 
     def DoPolicyUpdate(self, context, discrete_state) -> EventStatus:
         observation = self.ActorObservation(context)
-        action = self._mlp(self._normalize(observation)).astype(np.float64)
+        weights = self.GetWeights(context)
+        action = weights.mlp(weights.normalize(observation)).astype(np.float64)
         seed, counter = (int(x) for x in context.get_discrete_state(self._rng_index).value())
         if self._stochastic:
-            action = action + self._std * np.random.default_rng([seed, counter]).standard_normal(ACTION_SIZE)
+            action = action + weights.std * np.random.default_rng([seed, counter]).standard_normal(ACTION_SIZE)
         discrete_state.get_mutable_vector(self._q_des_index).SetFromVector(
             self._nominal_q + ACTION_SCALE * action)
         discrete_state.get_mutable_vector(self._action_index).SetFromVector(action)
         discrete_state.get_mutable_vector(self._observation_index).SetFromVector(observation)
         discrete_state.get_mutable_vector(self._rng_index).SetFromVector([float(seed), float(counter + 1)])
         return EventStatus.Succeeded()
+
+
+class ActorWeights:
+    """What the Policy needs of the networks, as numpy: normaliser, actor MLP (float32) and action std."""
+
+    def __init__(self, normalize: NumpyNormalizer, mlp: NumpyMLP, std: np.ndarray):
+        self.normalize, self.mlp, self.std = normalize, mlp, std
+
+    @classmethod
+    def from_networks(cls, networks: ControllerNetworks) -> "ActorWeights":
+        return cls(NumpyNormalizer.from_torch(networks.actor_normalizer),
+                   NumpyMLP.from_torch(networks.actor.mlp, INFERENCE_DTYPE),
+                   networks.actor.std.detach().cpu().numpy().astype(float))
 
 
 def _check_seed(seed) -> None:

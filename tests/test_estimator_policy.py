@@ -237,3 +237,41 @@ def test_estimator_feeds_policy_in_a_diagram():
     o_a = np.concatenate([estimate[:3], observation, NOMINAL_Q, heightmap, estimate[3:]])
     np.testing.assert_allclose(diagram.GetOutputPort("joint_position_command").Eval(context),
                                NOMINAL_Q + 0.6 * _torch_actor_mean(networks, o_a), rtol=1e-5, atol=1e-5)
+
+
+def test_set_weights_in_context_matches_a_policy_built_with_them():
+    """Weights are Context parameters: loading new ones equals building with them, and caches follow."""
+    from diagrams.controller import make_controller, set_controller_weights
+
+    old, new = make_networks("moral_blind", 0), make_networks("moral_blind", 1)
+    history = np.linspace(-1, 1, 270)
+    for system_type in (Estimator,):
+        system = system_type(old)
+        context = system.CreateDefaultContext()
+        system.get_input_port().FixValue(context, history)
+        before = system.GetOutputPort("velocity_estimate").Eval(context).copy()
+        system.SetWeights(context, new)
+        after = system.GetOutputPort("velocity_estimate").Eval(context)
+        reference = system_type(new)
+        ref_context = reference.CreateDefaultContext()
+        reference.get_input_port().FixValue(ref_context, history)
+        assert not np.allclose(before, after)
+        assert np.array_equal(after, reference.GetOutputPort("velocity_estimate").Eval(ref_context))
+
+    controller_old = make_controller(old, "moral_blind", NOMINAL_Q)
+    controller_new = make_controller(new, "moral_blind", NOMINAL_Q)
+    outputs = []
+    for controller, load in ((controller_old, True), (controller_new, False)):
+        simulator = Simulator(controller)
+        context = simulator.get_mutable_context()
+        if load:
+            set_controller_weights(controller, context, new)
+        proprioception = np.r_[1, 0, 0, 0, np.zeros(3), NOMINAL_Q, np.zeros(12)]
+        controller.GetInputPort("proprioception").FixValue(context, proprioception)
+        controller.GetInputPort("velocity_command").FixValue(context, [0.5, 0, 0])
+        simulator.AdvanceTo(0.015)  # two policy updates (t = 0 and 0.01)
+        outputs.append(controller.GetOutputPort("action").Eval(context).copy())
+    assert np.any(outputs[0] != 0) and np.array_equal(outputs[0], outputs[1])
+    with pytest.raises(ValueError, match="variant"):
+        controller_old.GetSubsystemByName("policy").SetWeights(controller_old.CreateDefaultContext(),
+                                                               make_networks("ppal", 0))
