@@ -22,7 +22,13 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="ppal", description=__doc__.splitlines()[0])
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     for ep in sorted(entry_points(group="ppal.commands"), key=lambda e: e.name):
-        ep.load()(subparsers)
+        try:
+            register = ep.load()
+        except ImportError as error:
+            # One broken layer must not take the other commands down with it; say so, loudly.
+            print(f"ppal: command {ep.name!r} is unavailable ({ep.value}: {error})", file=sys.stderr)
+            continue
+        register(subparsers)
     return parser
 
 

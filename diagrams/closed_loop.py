@@ -4,7 +4,8 @@
 to the controller Diagram (diagrams/controller.py) through the proprioception
 adapter, adds the velocity command source, the heightmap sensor (H and Hn) and
 the privileged (critic) observation. Exported outputs: ``robot_state``,
-``velocity_command``, ``joint_position_command``, ``action``,
+``body_poses``, ``body_spatial_velocities``, ``net_actuation`` (12, the torques the
+actuators applied), ``velocity_command``, ``joint_position_command``, ``action``,
 ``actor_observation``, ``critic_observation``, ``velocity_estimate``,
 ``morphology_estimate``, ``observation_history``, ``heightmap``,
 ``heightmap_noisy``, ``contact_results``.
@@ -112,7 +113,8 @@ def make_closed_loop(morphology, networks, variant_name: str, terrain=None, conf
         builder.Connect(sensor.GetOutputPort("heightmap"), critic.GetInputPort("heightmap"))
 
     builder.ExportOutput(state, "robot_state")
-    builder.ExportOutput(sim.diagram.GetOutputPort("contact_results"), "contact_results")
+    for name in ("contact_results", "body_poses", "body_spatial_velocities", "net_actuation"):
+        builder.ExportOutput(sim.diagram.GetOutputPort(name), name)
     builder.ExportOutput(commands.get_output_port(), "velocity_command")
     for name in ("joint_position_command", "action", "actor_observation", "velocity_estimate",
                  "morphology_estimate", "observation_history"):

@@ -12,12 +12,14 @@ Exported ports (stable names; the controller and hardware Diagrams use the same)
 - output ``contact_results``: the plant's ContactResults.
 - output ``query_object``: SceneGraph's QueryObject.
 - output ``body_poses``: poses of all plant bodies.
+- output ``body_spatial_velocities``: spatial velocities (in world) of all plant bodies.
+- output ``net_actuation`` (12): the joint torques the actuators applied (plant PD clipped
+  to the effort limits, plus any feed-forward or commanded torque).
 
 The plant is discrete (SAP family solver, default approximation "lagged": point-contact
 feet sink about 0.1 mm instead of 5-7 mm with "sap"; DESIGN.md).
 """
 
-from __future__ import annotations
 
 from dataclasses import dataclass
 
@@ -143,6 +145,9 @@ def make_simulation_diagram(
     builder.ExportOutput(plant.get_contact_results_output_port(), "contact_results")
     builder.ExportOutput(scene_graph.get_query_output_port(), "query_object")
     builder.ExportOutput(plant.get_body_poses_output_port(), "body_poses")
+    builder.ExportOutput(plant.get_body_spatial_velocities_output_port(), "body_spatial_velocities")
+    # What the actuators applied (PD, clipped to the effort limits, plus feed-forward): the torque reward's tau.
+    builder.ExportOutput(plant.get_net_actuation_output_port(instance), "net_actuation")
 
     visualizer = None
     if meshcat is not None:

@@ -82,6 +82,13 @@ def save_checkpoint(path, networks: ControllerNetworks, config: dict, extra: dic
         "extra": extra or {},
         "torch_version": str(torch.__version__),  # TorchVersion is not plain data
     }
+    return atomic_torch_save(payload, path)
+
+
+def atomic_torch_save(payload, path) -> Path:
+    """``torch.save(payload)`` to `path` atomically: a same-directory temporary file, fsynced, then
+    ``os.replace``d over `path`, so a crash leaves the old file (or none), never a truncated one."""
+    path = Path(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as f:

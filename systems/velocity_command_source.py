@@ -9,7 +9,6 @@ initialisation and every `resample_period` (4 s). Draw k uses
 Context reset replays the same commands and `SetSeed` re-seeds an episode.
 """
 
-from __future__ import annotations
 
 from dataclasses import dataclass
 

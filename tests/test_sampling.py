@@ -75,3 +75,98 @@ def test_admission_counts_rejections():
     samples, rejected = admitted_samples("a1", n=6, seed=0, config=wild)
     assert len(samples) == 6 and rejected >= 2
     assert all(not stand_test(m).fell for m in samples)
+
+
+# ---------------------------------------------------------------- factor vectors (curriculum interface)
+
+from models.sampling import (  # noqa: E402
+    NUM_SAMPLING_FACTORS,
+    SAMPLING_FACTOR_NAMES,
+    draw_sampling_factors,
+    identity_factors,
+    morphology_from_factors,
+    sampling_factor_bounds,
+)
+
+
+def _legacy_sample_morphology(reference, rng, config=None, sr=1.0, name=None):
+    """sample_morphology as it was before the factor-vector refactor (verbatim), to pin equality."""
+    c = MorphologySamplingConfig() if config is None else config
+
+    def factor(half_width):
+        return float(rng.uniform(1 - sr * half_width, 1 + sr * half_width))
+
+    s_hip = factor(c.hip_position)
+    vec = lambda v, s: (np.asarray(v) * s).tolist()
+    base_size = np.asarray(reference.base_size) * np.array([s_hip, s_hip, 1.0])
+    kp_f, kd_f, tau_f = factor(c.pd_gain), factor(c.pd_gain), factor(c.torque_limit)
+    return dataclasses.replace(
+        reference,
+        name=name or reference.name,
+        hip_position=vec(reference.hip_position, s_hip),
+        base_size=base_size.tolist(),
+        hfe_offset=vec(reference.hfe_offset, factor(c.link_length)),
+        kfe_offset=vec(reference.kfe_offset, factor(c.link_length)),
+        foot_offset=vec(reference.foot_offset, factor(c.link_length)),
+        base_mass=reference.base_mass * factor(c.base_mass),
+        hip_mass=reference.hip_mass * factor(c.link_mass),
+        thigh_mass=reference.thigh_mass * factor(c.link_mass),
+        shank_mass=reference.shank_mass * factor(c.link_mass),
+        base_com=(np.asarray(reference.base_com) + rng.uniform(-sr * c.base_com, sr * c.base_com, 3)).tolist(),
+        base_inertia=None if reference.base_inertia is None else reference.base_inertia,
+        kp=vec(reference.kp, kp_f),
+        kd=vec(reference.kd, kd_f),
+        torque_limit=vec(reference.torque_limit, tau_f),
+        foot_radius=reference.foot_radius * factor(c.foot_radius),
+    )
+
+
+@pytest.mark.parametrize("robot", ["a1", "aliengo", "anymal_b", "anymal_c"])
+@pytest.mark.parametrize("sr", [1.0, 0.3])
+def test_refactor_gives_identical_draws(robot, sr):
+    ref = reference_robot(robot)
+    wild = MorphologySamplingConfig(link_length=0.5, base_com=0.1)
+    for config in (None, wild):
+        a, b = np.random.default_rng(11), np.random.default_rng(11)
+        for _ in range(4):
+            assert sample_morphology(ref, a, config, sr, "x") == _legacy_sample_morphology(ref, b, config, sr, "x")
+        # The streams stay in step: same number of draws consumed.
+        assert a.uniform() == b.uniform()
+
+
+def test_factor_vector_round_trip_reproduces_sample_morphology():
+    ref = reference_robot("anymal_c")
+    a, b = np.random.default_rng(5), np.random.default_rng(5)
+    for _ in range(5):
+        f = draw_sampling_factors(a)
+        assert f.shape == (NUM_SAMPLING_FACTORS,) == (len(SAMPLING_FACTOR_NAMES),)
+        assert morphology_from_factors(ref, f, "s") == sample_morphology(ref, b, name="s")
+
+
+def test_factor_vector_meaning_by_hand():
+    ref = reference_robot("a1")
+    f = identity_factors()
+    assert morphology_from_factors(ref, f) == ref
+    f[SAMPLING_FACTOR_NAMES.index("base_mass")] = 1.25
+    f[SAMPLING_FACTOR_NAMES.index("kfe_offset")] = 0.9
+    f[SAMPLING_FACTOR_NAMES.index("base_com_y")] = 0.02
+    m = morphology_from_factors(ref, f)
+    assert m.base_mass == pytest.approx(1.25 * ref.base_mass)
+    np.testing.assert_allclose(m.kfe_offset, 0.9 * np.asarray(ref.kfe_offset))
+    np.testing.assert_allclose(m.base_com, np.asarray(ref.base_com) + [0.0, 0.02, 0.0])
+    assert m.hip_mass == ref.hip_mass and m.kp == ref.kp
+    with pytest.raises(ValueError, match="factors: expected 15 finite numbers"):
+        morphology_from_factors(ref, np.ones(14))
+
+
+def test_factor_bounds_by_hand_and_contain_draws():
+    lower, upper = sampling_factor_bounds(MorphologySamplingConfig(), sr=0.5)
+    by_name = dict(zip(SAMPLING_FACTOR_NAMES, zip(lower, upper)))
+    assert by_name["hip_position"] == pytest.approx((0.925, 1.075))     # 1 -+ 0.5 * 0.15
+    assert by_name["kd"] == pytest.approx((0.9, 1.1))                   # 1 -+ 0.5 * 0.20
+    assert by_name["base_com_z"] == pytest.approx((-0.015, 0.015))      # 0 -+ 0.5 * 0.03
+    rng = np.random.default_rng(2)
+    draws = np.array([draw_sampling_factors(rng, sr=0.5) for _ in range(300)])
+    assert np.all(draws >= lower) and np.all(draws <= upper)
+    with pytest.raises(ValueError, match="sr: must be in"):
+        sampling_factor_bounds(sr=1.5)

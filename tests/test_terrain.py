@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -111,6 +113,44 @@ def test_configs_round_trip_through_drake_yaml():
         config = sample_terrain_config(kind, 1.0, np.random.default_rng(5))
         text = yaml_dump_typed(config)
         assert yaml_load_typed(schema=type(config), data=text) == config
+
+
+# ---------------------------------------------------------------- parameter vectors (curriculum interface)
+
+
+@pytest.mark.parametrize("kind", TERRAIN_KINDS)
+def test_parameter_vector_round_trip(kind):
+    from models.terrain import terrain_config_from_vector, terrain_parameter_bounds, terrain_parameter_vector
+
+    config = sample_terrain_config(kind, 1.0, np.random.default_rng(3))
+    v = terrain_parameter_vector(kind, config)
+    assert v.shape == (len(TABLE[kind]),)
+    lower, upper = terrain_parameter_bounds(kind)
+    np.testing.assert_array_equal(lower, [r.lo for r in TABLE[kind].values()])
+    np.testing.assert_array_equal(upper, [r.hi for r in TABLE[kind].values()])
+    assert np.all(v >= lower) and np.all(v <= upper)
+    rebuilt = terrain_config_from_vector(kind, v, seed=getattr(config, "seed", None))
+    expected = {k: (float(round(x)) if k in ("num_steps", "num_samples") else x)
+                for k, x in dataclasses.asdict(config).items()}
+    assert dataclasses.asdict(rebuilt) == expected
+
+
+def test_parameter_vector_by_hand():
+    from models.terrain import terrain_config_from_vector, terrain_parameter_vector
+
+    stairs = terrain_config_from_vector("stairs", [0.2, 0.5, 3.4, 0.9])
+    assert stairs == StairsConfig(step_size=0.2, max_height=0.5, num_steps=3.0, friction=0.9)
+    np.testing.assert_array_equal(terrain_parameter_vector("stairs", stairs), [0.2, 0.5, 3.0, 0.9])
+    hills = terrain_config_from_vector("hilly", [2.0, 2.5, 0.5, 0.3, 1.0, 77.6], seed=2**31 + 4,
+                                       representation="mesh")
+    assert hills.num_samples == 78.0 and hills.seed == 5 and hills.representation == "mesh"
+    assert terrain_config_from_vector("flat", [1.2]) == FlatConfig(friction=1.2)
+    with pytest.raises(ValueError, match=r"vector: slope terrain expects 4 values"):
+        terrain_config_from_vector("slope", [0.4, 0.1])
+    with pytest.raises(ValueError, match=r"slope terrain max_height: must be a finite number in \[0.01, 0.3\]"):
+        terrain_config_from_vector("slope", [0.4, 0.5, 1.0, 0.7])
+    with pytest.raises(ValueError, match="config: expected a SlopeConfig"):
+        terrain_parameter_vector("slope", stairs)
 
 
 # ---------------------------------------------------------------- height functions by hand

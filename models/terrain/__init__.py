@@ -7,7 +7,10 @@ from models.terrain.factory import (
     make_terrain,
     sample_terrain_config,
     sample_terrain_kind,
+    terrain_config_from_vector,
     terrain_from_config,
+    terrain_parameter_bounds,
+    terrain_parameter_vector,
 )
 from models.terrain.hilly import HillyConfig, HillyTerrain
 from models.terrain.slope import SlopeConfig, SlopeTerrain
@@ -17,5 +20,6 @@ from models.terrain.world import TerrainWorld
 __all__ = [
     "TERRAIN_KINDS", "FlatConfig", "FlatTerrain", "HillyConfig", "HillyTerrain", "SlopeConfig", "SlopeTerrain",
     "StairsConfig", "StairsTerrain", "Terrain", "TerrainWorld", "make_terrain", "sample_terrain_config",
-    "sample_terrain_kind", "terrain_from_config",
+    "sample_terrain_kind", "terrain_config_from_vector", "terrain_from_config", "terrain_parameter_bounds",
+    "terrain_parameter_vector",
 ]

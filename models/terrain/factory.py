@@ -47,6 +47,64 @@ def sample_terrain_config(kind: str, sr: float, rng: np.random.Generator):
     return CONFIG_TYPES[kind](**values)
 
 
+# Table parameters that are counts: drawn (and walked by the curricula) as continuous values,
+# rounded to the nearest integer when a config is built from a parameter vector.
+INTEGER_PARAMETERS = {"stairs": ("num_steps",), "hilly": ("num_samples",)}
+# Hill noise seeds are kept below 2^31 - 1 (the range sample_terrain_config draws from).
+SEED_MODULUS = 2**31 - 1
+
+
+def terrain_parameter_names(kind: str) -> tuple[str, ...]:
+    """The curriculum dimensions of `kind`: its table parameters in table order."""
+    _check_kind(kind)
+    return tuple(TABLE[kind])
+
+
+def terrain_parameter_bounds(kind: str) -> tuple[np.ndarray, np.ndarray]:
+    """(lower, upper) of the table parameters of `kind` over the whole table range (SR = 1)."""
+    _check_kind(kind)
+    rows = TABLE[kind].values()
+    return np.array([r.lo for r in rows]), np.array([r.hi for r in rows])
+
+
+def terrain_parameter_vector(kind: str, config) -> np.ndarray:
+    """The table parameters of `config` as a vector in table order (layout fields and seed left out)."""
+    _check_kind(kind)
+    if not isinstance(config, CONFIG_TYPES[kind]):
+        raise ValueError(f"config: expected a {CONFIG_TYPES[kind].__name__} for terrain kind {kind!r}, "
+                         f"got {type(config).__name__}")
+    return np.array([float(getattr(config, name)) for name in TABLE[kind]])
+
+
+def draw_terrain_parameter_vector(kind: str, sr: float, rng: np.random.Generator) -> np.ndarray:
+    """A table-parameter vector of `kind` drawn uniformly in the SR intervals (draw_values' order)."""
+    _check_kind(kind)
+    return np.array(list(draw_values(kind, sr, rng).values()))
+
+
+def terrain_config_from_vector(kind: str, vector, seed: int | None = None, **layout):
+    """A config of `kind` from a table-parameter vector (terrain_parameter_vector's inverse).
+
+    Count parameters (INTEGER_PARAMETERS) are rounded. The hill noise `seed` is not a
+    curriculum dimension: callers pass one that is stable per configuration (the terrain
+    curriculum passes the configuration id); None keeps the config default (0). It is
+    ignored for the other kinds. `layout` sets non-table fields (e.g. representation).
+    Out-of-range values raise the config's ValueError naming the parameter.
+    """
+    _check_kind(kind)
+    names = TABLE[kind]
+    v = np.asarray(vector, dtype=float)
+    if v.shape != (len(names),):
+        raise ValueError(f"vector: {kind} terrain expects {len(names)} values ({', '.join(names)}), "
+                         f"got shape {v.shape}")
+    values = {name: float(x) for name, x in zip(names, v)}
+    for name in INTEGER_PARAMETERS.get(kind, ()):
+        values[name] = float(round(values[name]))
+    if kind == "hilly" and seed is not None:
+        values["seed"] = int(seed) % SEED_MODULUS
+    return CONFIG_TYPES[kind](**values, **layout)
+
+
 def terrain_from_config(kind: str, config) -> Terrain:
     _check_kind(kind)
     if kind == "flat":

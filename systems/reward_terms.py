@@ -1,0 +1,289 @@
+"""The paper's 13 reward terms (its "Reward term definitions" table), batched over N environments.
+
+Each term is a *kernel* (a named function ``r_<term>(inputs)`` returning the
+unweighted (N,) value) times a weight from :class:`RewardWeights`. The
+defaults are the paper's coefficients, with one deliberate sign change
+(``air_time``, see below).
+
+Conventions (all documented choices):
+
+- **dt scaling** (``RewardWeights.scale_by_dt``, default True): as in
+  legged_gym / rsl_rl, which the MorAL line of work builds on, every per-step
+  term is multiplied by the control period ``dt`` so that the return over an
+  episode is an integral over time and does not change with the control rate.
+  The one-off early-termination penalty (``termination``, -0.2) is not scaled:
+  it is an event, not a rate.
+- **gravity_base** is the world up axis e_z^W expressed in the base frame,
+  ``R_WB^T (0, 0, 1)``: (0, 0, 1) when the base is level. It is the same
+  vector as the observation's e_z^B (systems/observation_history.py).
+- **Orientation** R_B is the tilt angle between base z and world z,
+  ``atan2(||g_xy||, g_z)`` on gravity_base (roll and pitch; yaw is free, as it
+  must be for a robot that is commanded to turn).
+- **Zero command**: ``||(v_x, v_y, omega_z)|| < ZERO_COMMAND_THRESHOLD``
+  (1e-6). Zero commands are drawn as exact zeros
+  (systems/velocity_command_source.draw_command), and a uniform draw is never
+  that small, so the threshold only absorbs float noise.
+- **Air time**: the paper prints ``r_air,i = -6 {||c||^2 = 0: -T_swing; else:
+  T_swing - 0.5}``. Taken literally that rewards lifting feet while standing
+  and penalises swings longer than 0.5 s while walking: the opposite of its
+  intent (legged_gym's ``feet_air_time``, which MorAL follows, rewards
+  ``(T_swing - 0.5)`` at touchdown while moving). We keep the paper's bracket
+  as the kernel and flip the weight to **+6**:
+  moving command: ``sum_i first_contact_i (last_swing_duration_i - 0.5)``
+  (rewarded at touchdown, legged_gym style, so each swing is counted once);
+  zero command: ``-sum_i swing_time_i`` (every step a foot is in the air is
+  penalised).
+"""
+
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+ZERO_COMMAND_THRESHOLD = 1e-6
+"""A command whose norm ||(v_x, v_y, omega_z)|| is below this is a zero (stand still) command."""
+
+AIR_TIME_TARGET = 0.5
+"""Swing duration (s) from which a touchdown is rewarded under a moving command (the paper's 0.5)."""
+
+REWARD_TERMS = (
+    "lin_vel", "ang_vel", "orientation", "height", "undesired_motion", "joint_position", "joint_velocity",
+    "joint_acceleration", "joint_torque", "action_smoothness", "action_smoothness_2", "foot_slip", "air_time",
+)
+"""The 13 terms in the order of the paper's reward table (also RewardWeights' field names)."""
+
+
+@dataclass(kw_only=True)
+class RewardWeights:
+    """Reward coefficients (the paper's table) and how they are applied."""
+
+    lin_vel: float = 3.0
+    """Base linear velocity tracking, kernel 1 - tanh(4 ||c_xy^des - v_xy||^2)."""
+    ang_vel: float = 1.5
+    """Base yaw-rate tracking, kernel 1 - tanh(2 (omega_z^des - omega_z)^2)."""
+    orientation: float = -5.0
+    """Base orientation, kernel tanh(R_B)^2 with R_B the tilt angle (rad) between base z and world z."""
+    height: float = -20.0
+    """Base height, kernel tanh((r_z - r_n)^2), r_z above the terrain under the base."""
+    undesired_motion: float = -0.5
+    """Undesired base motion, kernel v_z^2 + 0.25 (|omega_x| + |omega_y|)."""
+    joint_position: float = -0.2
+    """Joint position, kernel ||q - q^n||^2."""
+    joint_velocity: float = -3e-4
+    """Joint velocity, kernel ||qd||^2."""
+    joint_acceleration: float = -1e-7
+    """Joint acceleration, kernel ||(qd - qd_prev) / dt||^2."""
+    joint_torque: float = -3.5e-5
+    """Joint torque, kernel ||tau||^2."""
+    action_smoothness: float = -0.12
+    """First-order action smoothness, kernel ||q_des_t - q_des_{t-1}||^2."""
+    action_smoothness_2: float = -0.05
+    """Second-order action smoothness, kernel ||q_des_t - 2 q_des_{t-1} + q_des_{t-2}||^2."""
+    foot_slip: float = -0.25
+    """Foot slip, kernel sum_i c_f,i ||v_f,xy,i||."""
+    air_time: float = 6.0
+    """Air time, kernel {zero command: -sum_i T_swing,i; else sum_i first_contact_i (T_swing,i - 0.5)}.
+    The paper prints -6; with its own bracket that sign rewards lifting feet while standing, so the
+    sign is flipped to keep the intent (module docstring)."""
+    termination: float = -0.2
+    """One-off penalty on the step that ends an episode early (self-collision or non-foot ground
+    contact); never scaled by dt."""
+    scale_by_dt: bool = True
+    """Multiply every per-step term by the control period dt (legged_gym / rsl_rl convention)."""
+
+    def __post_init__(self):
+        for f in dataclasses.fields(self):
+            v = getattr(self, f.name)
+            if f.name == "scale_by_dt":
+                if not isinstance(v, (bool, np.bool_)):
+                    raise ValueError(f"scale_by_dt: must be a bool, got {v!r}")
+                continue
+            # bool is an int subclass; a True weight is a typo, not a coefficient.
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise ValueError(f"{f.name}: reward weight must be a finite number in (-inf, inf), got {v!r}")
+
+
+# Field name -> trailing shape (after the leading env dimension N).
+_SHAPES = {
+    "command": (3,), "base_lin_vel": (3,), "base_ang_vel": (3,), "gravity_base": (3,),
+    "base_height": (), "nominal_height": (),
+    "q": (12,), "q_nominal": (12,), "qd": (12,), "qd_prev": (12,), "tau": (12,),
+    "q_des": (12,), "q_des_prev": (12,), "q_des_prev2": (12,),
+    "foot_contact": (4,), "foot_velocity_xy": (4, 2), "swing_time": (4,), "last_swing_duration": (4,),
+    "first_contact": (4,),
+}
+_BOOL_FIELDS = ("foot_contact", "first_contact")
+
+
+@dataclass(kw_only=True)
+class RewardInputs:
+    """One control step of N environments (every array has the leading env dimension N)."""
+
+    command: np.ndarray
+    """(N, 3) desired (v_x, v_y, omega_z), base frame (m/s, rad/s)."""
+    base_lin_vel: np.ndarray
+    """(N, 3) base linear velocity in the base frame, m/s."""
+    base_ang_vel: np.ndarray
+    """(N, 3) base angular velocity in the base frame, rad/s."""
+    gravity_base: np.ndarray
+    """(N, 3) world up axis e_z^W in the base frame, R_WB^T (0,0,1); (0,0,1) when level."""
+    base_height: np.ndarray
+    """(N,) base height above the terrain under the base, m."""
+    nominal_height: np.ndarray
+    """(N,) nominal base height of each env's robot, m."""
+    q: np.ndarray
+    """(N, 12) joint positions, rad."""
+    q_nominal: np.ndarray
+    """(N, 12) nominal joint positions q^n, rad."""
+    qd: np.ndarray
+    """(N, 12) joint velocities, rad/s."""
+    qd_prev: np.ndarray
+    """(N, 12) joint velocities one control step earlier, rad/s."""
+    tau: np.ndarray
+    """(N, 12) applied joint torques, N m."""
+    q_des: np.ndarray
+    """(N, 12) joint targets of this step, rad."""
+    q_des_prev: np.ndarray
+    """(N, 12) joint targets of the previous step, rad."""
+    q_des_prev2: np.ndarray
+    """(N, 12) joint targets two steps back, rad."""
+    foot_contact: np.ndarray
+    """(N, 4) bool, foot in ground contact (LF, RF, LH, RH)."""
+    foot_velocity_xy: np.ndarray
+    """(N, 4, 2) foot tangential velocity in the world frame, m/s."""
+    swing_time: np.ndarray
+    """(N, 4) time since takeoff for feet in the air, 0 for feet in contact, s (kept by the caller)."""
+    last_swing_duration: np.ndarray
+    """(N, 4) duration of the swing that ended at this step's touchdown, s (read where first_contact)."""
+    first_contact: np.ndarray
+    """(N, 4) bool, touchdown on this step."""
+    dt: float
+    """Control period, s (> 0)."""
+
+    def __post_init__(self):
+        if isinstance(self.dt, bool) or not isinstance(self.dt, (int, float)) or not (
+                math.isfinite(self.dt) and self.dt > 0):
+            raise ValueError(f"dt: control period must be a finite number in (0, inf), got {self.dt!r}")
+        n = None
+        for name, tail in _SHAPES.items():
+            value = np.asarray(getattr(self, name), dtype=bool if name in _BOOL_FIELDS else float)
+            if n is None:
+                if value.ndim < 1:
+                    raise ValueError(f"{name}: expected shape (N, {', '.join(map(str, tail))}), got a scalar")
+                n = value.shape[0]
+            if value.shape != (n, *tail):
+                raise ValueError(f"{name}: expected shape {(n, *tail)}, got {value.shape}")
+            if name not in _BOOL_FIELDS and not np.all(np.isfinite(value)):
+                raise ValueError(f"{name}: every entry must be finite")
+            setattr(self, name, value)
+
+    @property
+    def num_envs(self) -> int:
+        return self.command.shape[0]
+
+
+def is_zero_command(command: np.ndarray) -> np.ndarray:
+    """(N,) bool: the command is the stand-still command (norm below ZERO_COMMAND_THRESHOLD)."""
+    return np.linalg.norm(np.asarray(command, float), axis=-1) < ZERO_COMMAND_THRESHOLD
+
+
+def _sq(x: np.ndarray) -> np.ndarray:
+    return np.sum(np.square(x), axis=-1)
+
+
+def r_lin_vel(s: RewardInputs) -> np.ndarray:
+    return 1.0 - np.tanh(4.0 * _sq(s.command[:, :2] - s.base_lin_vel[:, :2]))
+
+
+def r_ang_vel(s: RewardInputs) -> np.ndarray:
+    return 1.0 - np.tanh(2.0 * np.square(s.command[:, 2] - s.base_ang_vel[:, 2]))
+
+
+def tilt_angle(gravity_base: np.ndarray) -> np.ndarray:
+    """(N,) angle between base z and world z, rad; atan2 stays accurate near 0 where acos does not."""
+    g = np.asarray(gravity_base, float)
+    return np.arctan2(np.linalg.norm(g[:, :2], axis=-1), g[:, 2])
+
+
+def r_orientation(s: RewardInputs) -> np.ndarray:
+    return np.square(np.tanh(tilt_angle(s.gravity_base)))
+
+
+def r_height(s: RewardInputs) -> np.ndarray:
+    return np.tanh(np.square(s.base_height - s.nominal_height))
+
+
+def r_undesired_motion(s: RewardInputs) -> np.ndarray:
+    return np.square(s.base_lin_vel[:, 2]) + 0.25 * (np.abs(s.base_ang_vel[:, 0]) + np.abs(s.base_ang_vel[:, 1]))
+
+
+def r_joint_position(s: RewardInputs) -> np.ndarray:
+    return _sq(s.q - s.q_nominal)
+
+
+def r_joint_velocity(s: RewardInputs) -> np.ndarray:
+    return _sq(s.qd)
+
+
+def r_joint_acceleration(s: RewardInputs) -> np.ndarray:
+    # Finite difference over one control period: the acceleration the policy caused this step.
+    return _sq((s.qd - s.qd_prev) / s.dt)
+
+
+def r_joint_torque(s: RewardInputs) -> np.ndarray:
+    return _sq(s.tau)
+
+
+def r_action_smoothness(s: RewardInputs) -> np.ndarray:
+    return _sq(s.q_des - s.q_des_prev)
+
+
+def r_action_smoothness_2(s: RewardInputs) -> np.ndarray:
+    return _sq(s.q_des - 2.0 * s.q_des_prev + s.q_des_prev2)
+
+
+def r_foot_slip(s: RewardInputs) -> np.ndarray:
+    # The paper's norm, not its square: slip is penalised proportionally to the sliding speed.
+    return np.sum(s.foot_contact * np.linalg.norm(s.foot_velocity_xy, axis=-1), axis=-1)
+
+
+def r_air_time(s: RewardInputs) -> np.ndarray:
+    zero = is_zero_command(s.command)
+    # Standing: every moment a foot is in the air counts against it.
+    standing = -np.sum(s.swing_time, axis=-1)
+    # Moving: one reward per swing, at its touchdown, for swings longer than AIR_TIME_TARGET.
+    moving = np.sum(s.first_contact * (s.last_swing_duration - AIR_TIME_TARGET), axis=-1)
+    return np.where(zero, standing, moving)
+
+
+KERNELS = {
+    "lin_vel": r_lin_vel, "ang_vel": r_ang_vel, "orientation": r_orientation, "height": r_height,
+    "undesired_motion": r_undesired_motion, "joint_position": r_joint_position,
+    "joint_velocity": r_joint_velocity, "joint_acceleration": r_joint_acceleration,
+    "joint_torque": r_joint_torque, "action_smoothness": r_action_smoothness,
+    "action_smoothness_2": r_action_smoothness_2, "foot_slip": r_foot_slip, "air_time": r_air_time,
+}
+assert tuple(KERNELS) == REWARD_TERMS
+
+
+def compute_rewards(inputs: RewardInputs, weights: RewardWeights | None = None) -> dict[str, np.ndarray]:
+    """Every term, weighted (and times dt when weights.scale_by_dt), as (N,) arrays keyed by REWARD_TERMS."""
+    w = RewardWeights() if weights is None else weights
+    scale = inputs.dt if w.scale_by_dt else 1.0
+    return {name: getattr(w, name) * scale * kernel(inputs) for name, kernel in KERNELS.items()}
+
+
+def total_reward(terms: dict[str, np.ndarray], terminated: np.ndarray, weights: RewardWeights | None = None
+                 ) -> np.ndarray:
+    """(N,) sum of the terms plus the (unscaled) termination penalty where `terminated`."""
+    w = RewardWeights() if weights is None else weights
+    missing = [t for t in REWARD_TERMS if t not in terms]
+    if missing:
+        raise ValueError(f"terms: missing reward term(s) {missing}; expected all of {REWARD_TERMS}")
+    total = np.sum([np.asarray(terms[t], float) for t in REWARD_TERMS], axis=0)
+    terminated = np.asarray(terminated, dtype=bool)
+    if terminated.shape != total.shape:
+        raise ValueError(f"terminated: expected shape {total.shape}, got {terminated.shape}")
+    return total + w.termination * terminated

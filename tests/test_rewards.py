@@ -1,0 +1,185 @@
+"""Reward terms against hand-computed states (the paper's reward table)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
+
+from systems import reward_terms as R
+from systems.reward_terms import REWARD_TERMS, RewardInputs, RewardWeights, compute_rewards, total_reward
+
+DT = 0.01
+
+
+def _state(**over) -> RewardInputs:
+    """Two envs: env 0 walks with a moving command, env 1 has the zero command.
+
+    Every number below is chosen so each kernel can be worked out by hand.
+    """
+    q_n = np.tile([0.0, 0.8, -1.5], 4)
+    q = np.stack([q_n.copy(), q_n.copy()])
+    q[0, 0] += 0.1          # ||q - q^n||^2 = 0.1^2 + 0.2^2 = 0.05
+    q[0, 4] -= 0.2
+    q_des_prev2 = np.stack([q_n, q_n])
+    q_des_prev = q_des_prev2.copy()
+    q_des_prev[0, 0] += 0.1
+    q_des = q_des_prev2.copy()
+    q_des[0, 0] += 0.3      # s1: 0.2^2 = 0.04; s2: 0.3 - 0.2 + 0 = 0.1 -> 0.01
+    tilt = 0.3
+    fields = dict(
+        command=[[0.5, 0.0, 0.2], [0.0, 0.0, 0.0]],
+        base_lin_vel=[[0.3, 0.1, 0.2], [0.1, -0.1, 0.0]],
+        base_ang_vel=[[0.1, -0.2, 0.7], [0.0, 0.0, 0.0]],
+        gravity_base=[[np.sin(tilt), 0.0, np.cos(tilt)], [0.0, 0.0, 1.0]],
+        base_height=[0.30, 0.40],
+        nominal_height=[0.40, 0.40],
+        q=q, q_nominal=np.stack([q_n, q_n]),
+        qd=np.stack([np.full(12, 2.0), np.zeros(12)]),
+        qd_prev=np.stack([np.full(12, 1.9), np.zeros(12)]),
+        tau=np.stack([np.full(12, 10.0), np.zeros(12)]),
+        q_des=q_des, q_des_prev=q_des_prev, q_des_prev2=q_des_prev2,
+        foot_contact=[[True, True, False, False], [True, False, True, False]],
+        foot_velocity_xy=[[[0.3, 0.4], [0.0, 0.0], [1.0, 1.0], [2.0, 0.0]],
+                          [[0.0, 0.0], [5.0, 0.0], [0.0, 0.0], [1.0, 1.0]]],
+        swing_time=[[0.0, 0.0, 0.3, 0.2], [0.0, 0.25, 0.0, 0.1]],
+        last_swing_duration=[[0.7, 0.9, 0.0, 0.0], [0.9, 0.0, 0.0, 0.0]],
+        first_contact=[[True, False, False, False], [True, False, False, False]],
+        dt=DT,
+    )
+    fields.update(over)
+    return RewardInputs(**fields)
+
+
+# Unweighted kernels of the two envs, worked out by hand from _state().
+EXPECTED_KERNELS = {
+    # env 0: ||(0.5, 0) - (0.3, 0.1)||^2 = 0.05 -> 1 - tanh(0.2); env 1: 0.02 -> 1 - tanh(0.08)
+    "lin_vel": [1 - 0.197375320224904, 1 - 0.07982976911113136],
+    # env 0: (0.2 - 0.7)^2 = 0.25 -> 1 - tanh(0.5); env 1: 0 -> 1
+    "ang_vel": [1 - 0.46211715726000974, 1.0],
+    # env 0: tilt 0.3 rad -> tanh(0.3)^2; env 1 level
+    "orientation": [0.2913126124515909 ** 2, 0.0],
+    # env 0: (0.3 - 0.4)^2 = 0.01 -> tanh(0.01)
+    "height": [0.00999966667999946, 0.0],
+    # env 0: 0.2^2 + 0.25 (0.1 + 0.2) = 0.04 + 0.075
+    "undesired_motion": [0.115, 0.0],
+    "joint_position": [0.05, 0.0],
+    # 12 joints at 2 rad/s
+    "joint_velocity": [48.0, 0.0],
+    # (2.0 - 1.9) / 0.01 = 10 rad/s^2 on 12 joints
+    "joint_acceleration": [1200.0, 0.0],
+    "joint_torque": [1200.0, 0.0],
+    "action_smoothness": [0.04, 0.0],
+    "action_smoothness_2": [0.01, 0.0],
+    # env 0: only the feet in contact count: LF |(0.3, 0.4)| = 0.5, RF 0; env 1: LF 0, LH 0
+    "foot_slip": [0.5, 0.0],
+    # env 0 moving: LF touches down after 0.7 s -> 0.7 - 0.5 (RF's 0.9 is no touchdown);
+    # env 1 zero command: -(0.25 + 0.1), its touchdown is ignored
+    "air_time": [0.2, -0.35],
+}
+
+
+def test_terms_are_the_papers_in_table_order():
+    assert REWARD_TERMS == tuple(EXPECTED_KERNELS)
+    w = RewardWeights()
+    assert [getattr(w, t) for t in REWARD_TERMS] == [
+        3.0, 1.5, -5.0, -20.0, -0.5, -0.2, -3e-4, -1e-7, -3.5e-5, -0.12, -0.05, -0.25, 6.0]
+    assert w.termination == -0.2 and w.scale_by_dt is True
+
+
+@pytest.mark.parametrize("term", REWARD_TERMS)
+def test_each_kernel_by_hand(term):
+    got = getattr(R, f"r_{term}")(_state())
+    np.testing.assert_allclose(got, EXPECTED_KERNELS[term], rtol=1e-12, atol=1e-14)
+
+
+def test_weighted_terms_scale_by_dt():
+    s = _state()
+    w = RewardWeights()
+    terms = compute_rewards(s, w)
+    assert set(terms) == set(REWARD_TERMS)
+    # Spot checks by hand: 3 * (1 - tanh(0.2)) * 0.01, and -20 * tanh(0.01) * 0.01.
+    np.testing.assert_allclose(terms["lin_vel"][0], 0.0240787403932529, rtol=1e-12)
+    np.testing.assert_allclose(terms["height"][0], -0.00199993333599989, rtol=1e-12)
+    for t in REWARD_TERMS:
+        np.testing.assert_allclose(terms[t], getattr(w, t) * DT * np.asarray(EXPECTED_KERNELS[t]), rtol=1e-12)
+    unscaled = compute_rewards(s, RewardWeights(scale_by_dt=False))
+    for t in REWARD_TERMS:
+        np.testing.assert_allclose(unscaled[t], getattr(w, t) * np.asarray(EXPECTED_KERNELS[t]), rtol=1e-12)
+
+
+def test_air_time_rewards_long_swings_when_moving_and_penalises_lifting_when_standing():
+    w = RewardWeights(scale_by_dt=False)
+    # Moving: a 0.8 s swing ending now earns +6 * 0.3; a 0.3 s one costs 6 * 0.2.
+    moving = _state(command=[[0.5, 0.0, 0.0]] * 2, first_contact=[[True, False, False, False]] * 2,
+                    last_swing_duration=[[0.8, 0, 0, 0], [0.3, 0, 0, 0]])
+    np.testing.assert_allclose(compute_rewards(moving, w)["air_time"], [1.8, -1.2], rtol=1e-12)
+    # A feet-in-the-air but no-touchdown step earns nothing while moving.
+    none = _state(command=[[0.0, 0.0, 1.0]] * 2, first_contact=np.zeros((2, 4), bool))
+    np.testing.assert_allclose(compute_rewards(none, w)["air_time"], [0.0, 0.0])
+    # Standing: feet 0.3 s and 0.2 s in the air cost 6 * 0.5; all feet down costs nothing.
+    standing = _state(command=np.zeros((2, 3)), swing_time=[[0.0, 0.0, 0.3, 0.2], [0.0] * 4])
+    np.testing.assert_allclose(compute_rewards(standing, w)["air_time"], [-3.0, 0.0], rtol=1e-12)
+
+
+def test_zero_command_threshold():
+    cmds = np.array([[0.0, 0.0, 0.0], [1e-8, 0.0, 0.0], [0.0, 0.0, 1e-3], [0.01, 0.0, 0.0]])
+    np.testing.assert_array_equal(R.is_zero_command(cmds), [True, True, False, False])
+
+
+def test_total_reward_adds_unscaled_termination_penalty():
+    s = _state()
+    terms = compute_rewards(s)
+    base = sum(terms[t] for t in REWARD_TERMS)
+    total = total_reward(terms, np.array([False, True]))
+    np.testing.assert_allclose(total, base + np.array([0.0, -0.2]), rtol=1e-12)
+    # The penalty is -0.2 even with dt scaling (0.01 s): it is not multiplied by dt.
+    np.testing.assert_allclose(total[1] - base[1], -0.2, rtol=1e-12)
+    with pytest.raises(ValueError, match="terms: missing reward term"):
+        total_reward({"lin_vel": terms["lin_vel"]}, np.array([False, True]))
+    with pytest.raises(ValueError, match="terminated: expected shape"):
+        total_reward(terms, np.array([True]))
+
+
+def test_batching_matches_single_env_evaluations():
+    s = _state()
+    batched = compute_rewards(s)
+    for i in range(2):
+        single = RewardInputs(**{f.name: (getattr(s, f.name) if f.name == "dt" else getattr(s, f.name)[i:i + 1])
+                                 for f in dataclasses.fields(s)})
+        one = compute_rewards(single)
+        for t in REWARD_TERMS:
+            assert one[t].shape == (1,)
+            np.testing.assert_allclose(one[t][0], batched[t][i], rtol=1e-14)
+    # A larger random batch gives (N,) arrays.
+    rng = np.random.default_rng(0)
+    big = {f.name: rng.uniform(-1, 1, (50, *R._SHAPES[f.name])) for f in dataclasses.fields(s) if f.name != "dt"}
+    for b in R._BOOL_FIELDS:
+        big[b] = big[b] > 0
+    out = compute_rewards(RewardInputs(**big, dt=DT))
+    assert all(out[t].shape == (50,) for t in REWARD_TERMS)
+
+
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), "3", True])
+def test_bad_weight_rejected_with_field_name(bad):
+    with pytest.raises(ValueError, match=r"joint_torque: reward weight must be a finite number"):
+        RewardWeights(joint_torque=bad)
+    with pytest.raises(ValueError, match="scale_by_dt: must be a bool"):
+        RewardWeights(scale_by_dt=1)
+
+
+def test_bad_inputs_named():
+    with pytest.raises(ValueError, match=r"dt: control period must be a finite number in \(0, inf\)"):
+        _state(dt=0.0)
+    with pytest.raises(ValueError, match=r"tau: expected shape \(2, 12\)"):
+        _state(tau=np.zeros((2, 11)))
+    with pytest.raises(ValueError, match="qd: every entry must be finite"):
+        _state(qd=np.full((2, 12), np.nan))
+
+
+def test_weights_round_trip_through_drake_yaml():
+    w = RewardWeights(height=-10.0, scale_by_dt=False)
+    assert yaml_load_typed(schema=RewardWeights, data=yaml_dump_typed(w)) == w
+    assert yaml_load_typed(schema=RewardWeights, data="air_time: 2.0\n") == RewardWeights(air_time=2.0)

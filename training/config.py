@@ -1,0 +1,187 @@
+"""The training run's configuration: one dataclass tree, loadable from YAML with pydrake's yaml_load_typed.
+
+Defaults are the paper's. ``training/configs/<name>.yaml`` hold the variants
+(``moral``, ``moral_blind``, ``moral_plus``, ``ppal``) and ``smoke``; a YAML file
+only needs the fields it changes. A run writes the fully resolved config to
+``RUN_DIR/config.yaml`` and resumes from it.
+"""
+
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
+
+from diagrams.simulation import SimulationConfig
+from models.reference_robots import REFERENCE_ROBOTS, TRAINING_ROBOTS
+from models.terrain.factory import TERRAIN_KINDS
+from systems.reward_terms import RewardWeights
+from systems.variants import VARIANTS
+from systems.velocity_command_source import CommandRanges
+from training.curriculum import RobotCurriculumConfig, TerrainCurriculumConfig
+from training.ppo import PPOConfig
+
+CONFIG_DIR = Path(__file__).parent / "configs"
+BACKENDS = ("process", "ray")
+
+
+@dataclass(kw_only=True)
+class EnvConfig:
+    """What the environments simulate."""
+
+    variant: str = "ppal"
+    """Controller variant: moral, moral_blind, moral_plus or ppal."""
+    robots: list[str] = field(default_factory=lambda: list(TRAINING_ROBOTS))
+    """Reference robots the morphologies are sampled around (MorAL: a1 only)."""
+    terrain_kinds: list[str] = field(default_factory=lambda: list(TERRAIN_KINDS))
+    """Terrain families drawn (the paper's lottery, flat 10 % / others 30 %, renormalised over these)."""
+    episode_length_s: float = 20.0
+    """Episode time limit, s; reaching it is a time-out (bootstrapped), not a failure."""
+    rebuild_period_s: float = 20.0
+    """Simulated seconds a slot keeps its morphology and terrain before the next episode builds a new
+    draw (the paper's N_traj; building costs 0.01-3 s, a reset 0.2 ms)."""
+    simulation: SimulationConfig = field(default_factory=SimulationConfig)
+    """Physics settings (time step, contact)."""
+    commands: CommandRanges = field(default_factory=CommandRanges)
+    """Velocity command ranges and resampling."""
+    joint_controller: str = "plant_pd"
+    """plant_pd (fast), pd (JointPdController LeafSystem) or actuator_net."""
+    admission: bool = True
+    """Screen new robot configurations with the 2 s stand test (diagrams/admission.py)."""
+
+    def __post_init__(self):
+        if self.variant not in VARIANTS:
+            raise ValueError(f"env.variant: must be one of {tuple(VARIANTS)}, got {self.variant!r}")
+        bad = [r for r in self.robots if r not in REFERENCE_ROBOTS]
+        if not self.robots or bad or len(set(self.robots)) != len(self.robots):
+            raise ValueError(f"env.robots: distinct names from {tuple(REFERENCE_ROBOTS)}, got {self.robots!r}")
+        bad = [k for k in self.terrain_kinds if k not in TERRAIN_KINDS]
+        if not self.terrain_kinds or bad or len(set(self.terrain_kinds)) != len(self.terrain_kinds):
+            raise ValueError(f"env.terrain_kinds: distinct kinds from {TERRAIN_KINDS}, got {self.terrain_kinds!r}")
+        if not (math.isfinite(self.episode_length_s) and self.episode_length_s >= self.simulation.control_period):
+            raise ValueError(f"env.episode_length_s: must be >= one control period, got {self.episode_length_s!r}")
+        if not self.rebuild_period_s >= 0:
+            raise ValueError(f"env.rebuild_period_s: must be >= 0, got {self.rebuild_period_s!r}")
+        if self.joint_controller not in ("plant_pd", "pd", "actuator_net"):
+            raise ValueError(f"env.joint_controller: must be plant_pd, pd or actuator_net, got {self.joint_controller!r}")
+
+
+@dataclass(kw_only=True)
+class RunnerConfig:
+    """The loop around PPO: sizes, workers, checkpoints, logging."""
+
+    num_envs: int = 450
+    """Environments in total (the paper: 450), split evenly over the workers."""
+    steps_per_env: int = 120
+    """Control steps per environment per iteration (the paper: 120)."""
+    iterations: int = 60000
+    """Iterations to run in total (a resumed run continues up to this count)."""
+    workers: int = 2
+    """Rollout worker processes (or Ray actors)."""
+    backend: str = "process"
+    """'process' (multiprocessing on this machine) or 'ray'."""
+    ray_address: str = ""
+    """Ray cluster to join ('' starts a local Ray instance; 'auto' finds a running one)."""
+    seed: int = 0
+    """Seed of everything: networks, curricula, workers, PPO."""
+    checkpoint_every: int = 50
+    """Write a checkpoint every this many iterations (and at the end)."""
+    keep_checkpoints: int = 5
+    """How many of the newest checkpoints to keep."""
+    action_std: float = 1.0
+    """Fixed std of the Gaussian action (the paper: fixed; rsl_rl's init_noise_std 1.0)."""
+    learn_action_std: bool = False
+    """Train the action std instead of keeping it fixed."""
+    worker_timeout_s: float = 900.0
+    """A worker that does not answer an iteration within this time is replaced."""
+    max_worker_restarts: int = 20
+    """Give up (raise) after this many worker replacements in one run."""
+    tensorboard: bool = True
+    """Write TensorBoard scalars next to metrics.jsonl."""
+    progress: bool = True
+    """Show a console progress bar (stderr)."""
+
+    def __post_init__(self):
+        for name, lo in (("num_envs", 1), ("steps_per_env", 1), ("iterations", 0), ("workers", 1),
+                         ("checkpoint_every", 1), ("keep_checkpoints", 1), ("max_worker_restarts", 0), ("seed", 0)):
+            value = getattr(self, name)
+            if not (isinstance(value, int) and value >= lo):
+                raise ValueError(f"runner.{name}: must be an integer >= {lo}, got {value!r}")
+        if self.workers > self.num_envs:
+            raise ValueError(f"runner.workers: must be <= num_envs ({self.num_envs}), got {self.workers}")
+        if self.backend not in BACKENDS:
+            raise ValueError(f"runner.backend: must be one of {BACKENDS}, got {self.backend!r}")
+        if not (math.isfinite(self.action_std) and 0 < self.action_std <= 5):
+            raise ValueError(f"runner.action_std: must be in (0, 5], got {self.action_std!r}")
+        if not self.worker_timeout_s > 0:
+            raise ValueError(f"runner.worker_timeout_s: must be > 0, got {self.worker_timeout_s!r}")
+
+
+@dataclass(kw_only=True)
+class TrainConfig:
+    """Everything a training run needs; its YAML form is the run's record."""
+
+    name: str = "ppal"
+    """Run name (the run directory defaults to runs/<name>_<time>)."""
+    env: EnvConfig = field(default_factory=EnvConfig)
+    ppo: PPOConfig = field(default_factory=PPOConfig)
+    runner: RunnerConfig = field(default_factory=RunnerConfig)
+    rewards: RewardWeights = field(default_factory=RewardWeights)
+    robot_curriculum: RobotCurriculumConfig = field(default_factory=RobotCurriculumConfig)
+    terrain_curriculum: TerrainCurriculumConfig = field(default_factory=TerrainCurriculumConfig)
+
+
+def load_config(path) -> TrainConfig:
+    """A TrainConfig from YAML (missing fields take their defaults); errors name the field."""
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"config: no such file {path}")
+    try:
+        config = yaml_load_typed(schema=TrainConfig, filename=str(path))
+    except RuntimeError as error:  # pydrake reports unknown keys and type mismatches as RuntimeError
+        raise ValueError(f"config {path}: {error}") from None
+    validate(config)
+    return config
+
+
+def validate(config) -> None:
+    """Re-run every dataclass's checks: yaml_load_typed and dataclasses.replace-free edits set fields
+    after construction, so __post_init__ alone would not see loaded values."""
+    for f in dataclasses.fields(config):
+        value = getattr(config, f.name)
+        if dataclasses.is_dataclass(value):
+            validate(value)
+    check = getattr(config, "__post_init__", None)
+    if check is not None:
+        check()
+
+
+def named_config(name: str) -> TrainConfig:
+    """One of the shipped configs (training/configs/<name>.yaml)."""
+    path = CONFIG_DIR / f"{name}.yaml"
+    if not path.is_file():
+        known = sorted(p.stem for p in CONFIG_DIR.glob("*.yaml"))
+        raise ValueError(f"--config: unknown config {name!r}; shipped configs: {', '.join(known)}")
+    return load_config(path)
+
+
+def dump_config(config: TrainConfig) -> str:
+    return yaml_dump_typed(config)
+
+
+def save_config(config: TrainConfig, path) -> None:
+    Path(path).write_text(dump_config(config))
+
+
+def config_to_dict(config: TrainConfig) -> dict:
+    """Plain data (for checkpoints and worker recipes)."""
+    return dataclasses.asdict(config)
+
+
+def config_from_dict(data: dict) -> TrainConfig:
+    config = yaml_load_typed(schema=TrainConfig, data=yaml.safe_dump(data))
+    validate(config)
+    return config

@@ -1,0 +1,72 @@
+"""The controller networks seen by PPO: the estimator in the actor's loop, and its regression loss.
+
+Observations of a rollout (all unnormalised, as the LeafSystems produced them):
+
+- ``actor``: o^a the Policy executed, [v*, o^h, q^n, (Hn), o_m*] (systems/policy.py);
+- ``critic``: o^v, [v, o^h, q^n, o_m, contacts, mu, foot z, k_PD, (H)] (systems/privileged_observation.py);
+- ``history``: o^H, the estimator's input.
+
+During the update the v* and o_m* slices of o^a are recomputed by the current
+estimator from o^H, so the policy loss trains the estimator too; at the first
+epoch they equal what the worker executed (same weights), so the PPO ratio
+starts at 1. The auxiliary loss is MSE(v, v*) + MSE(o_m, o_m*) with the targets
+read from o^v.
+"""
+
+from __future__ import annotations
+
+import torch
+from torch import nn
+
+from systems.networks import ControllerNetworks
+from systems.policy import actor_observation_layout
+from systems.variants import DESCRIPTOR_SIZE, PROPRIO_OBS_SIZE, VELOCITY_SIZE
+
+NUM_JOINTS = 12
+# Where the estimator's targets sit in o^v: v (3), o^h (45), q^n (12), o_m (17), ...
+CRITIC_VELOCITY = slice(0, VELOCITY_SIZE)
+CRITIC_DESCRIPTOR_START = VELOCITY_SIZE + PROPRIO_OBS_SIZE + NUM_JOINTS
+CRITIC_DESCRIPTOR = slice(CRITIC_DESCRIPTOR_START, CRITIC_DESCRIPTOR_START + DESCRIPTOR_SIZE)
+
+
+class ControllerPolicy(nn.Module):
+    def __init__(self, networks: ControllerNetworks):
+        super().__init__()
+        self.networks = networks
+        layout = actor_observation_layout(networks.variant_name)
+        self._velocity_slice = layout["velocity_estimate"]
+        self._descriptor_slice = layout["morphology_estimate"]
+
+    def _estimate(self, obs) -> torch.Tensor:
+        n = self.networks
+        return n.estimator(n.estimator_normalizer(obs["history"]))
+
+    def _actor_input(self, obs, estimate: torch.Tensor) -> torch.Tensor:
+        actor = obs["actor"]
+        return torch.cat([estimate[:, :VELOCITY_SIZE], actor[:, self._velocity_slice.stop:self._descriptor_slice.start],
+                          estimate[:, VELOCITY_SIZE:], actor[:, self._descriptor_slice.stop:]], dim=1)
+
+    def distribution(self, obs) -> torch.distributions.Normal:
+        n = self.networks
+        mean = n.actor(n.actor_normalizer(self._actor_input(obs, self._estimate(obs))))
+        return torch.distributions.Normal(mean, n.actor.std.expand_as(mean))
+
+    def value(self, obs) -> torch.Tensor:
+        n = self.networks
+        return n.critic(n.critic_normalizer(obs["critic"])).squeeze(-1)
+
+    def auxiliary_loss(self, obs) -> torch.Tensor:
+        estimate = self._estimate(obs)
+        critic = obs["critic"]
+        return (nn.functional.mse_loss(estimate[:, :VELOCITY_SIZE], critic[:, CRITIC_VELOCITY])
+                + nn.functional.mse_loss(estimate[:, VELOCITY_SIZE:], critic[:, CRITIC_DESCRIPTOR]))
+
+    def update_normalizers(self, obs) -> None:
+        n = self.networks
+        n.estimator_normalizer.update(obs["history"])
+        n.actor_normalizer.update(obs["actor"])
+        n.critic_normalizer.update(obs["critic"])
+
+    def parameters(self, recurse: bool = True):
+        # Normalisers hold buffers, not parameters: the optimiser sees estimator, actor and critic.
+        return self.networks.parameters(recurse)

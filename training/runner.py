@@ -1,0 +1,319 @@
+"""The training loop: rollouts from the worker pool, PPO, curricula, logging and checkpoints.
+
+One iteration:
+
+1. send every worker the current weights and a snapshot of the curricula;
+2. join their (T, K) rollouts into one (T, N) batch;
+3. update the observation normalisers with the batch, then let PPO recompute the
+   behaviour log-probabilities and values from the stored observations (so the
+   ratio starts at exactly 1 and the KL that drives the learning rate is that of
+   the update alone), bootstrap time-outs, compute GAE and update;
+4. feed the tracking indicators to the curricula; every ``update_period_s``
+   simulated seconds per environment (the paper's N_traj) update the robot
+   particle filter and the terrain curricula;
+5. log (metrics.jsonl, TensorBoard, progress bar) and, every
+   ``checkpoint_every`` iterations, checkpoint.
+
+Run directory::
+
+    RUN_DIR/config.yaml                     the resolved config (written once, at the start)
+    RUN_DIR/metrics.jsonl                   one JSON object per iteration
+    RUN_DIR/events.jsonl                    worker replacements and other events
+    RUN_DIR/tensorboard/                    TensorBoard scalars
+    RUN_DIR/checkpoints/model_000050.pt     networks + normalisers + config (systems/checkpoint.py)
+    RUN_DIR/checkpoints/state_000050.pt     optimiser, curricula, RNG states, iteration
+
+Both checkpoint files are written atomically (model first, state second; resume
+uses the newest iteration whose two files both exist), the newest
+``keep_checkpoints`` pairs are kept.
+"""
+
+import json
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from diagrams.admission import stand_test
+from systems.checkpoint import atomic_torch_save, load_checkpoint, save_checkpoint
+from systems.networks import NetworkConfig, make_networks
+from systems.reward_terms import REWARD_TERMS
+from training.config import TrainConfig, config_to_dict, load_config, save_config
+from training.controller_policy import ControllerPolicy
+from training.curriculum import RobotCurriculum, TerrainCurriculum, TrackingScores
+from training.pool import make_pool
+from training.ppo import PPO
+from training.worker import RolloutRequest, WorkerSpec
+
+HISTORY_SIZE = 270
+
+
+def _split(total: int, parts: int) -> list[int]:
+    return [total // parts + (1 if i < total % parts else 0) for i in range(parts)]
+
+
+def latest_checkpoint(run_dir) -> int | None:
+    """The newest iteration with both a model and a state file in RUN_DIR/checkpoints."""
+    directory = Path(run_dir) / "checkpoints"
+    iterations = sorted(int(p.stem.split("_")[1]) for p in directory.glob("state_*.pt")
+                        if (directory / f"model_{p.stem.split('_')[1]}.pt").exists())
+    return iterations[-1] if iterations else None
+
+
+class Runner:
+    def __init__(self, config: TrainConfig, run_dir, resume: bool = False, log=print):
+        self.run_dir = Path(run_dir)
+        self.log = log
+        self.checkpoint_dir = self.run_dir / "checkpoints"
+        self.checkpoint_dir.mkdir(parents=True, exist_ok=True)
+        self.config = config
+        r = config.runner
+        self.networks = make_networks(config.env.variant, r.seed,
+                                      NetworkConfig(action_std=r.action_std, learn_action_std=r.learn_action_std))
+        self.networks.train()
+        self.policy = ControllerPolicy(self.networks)
+        self.ppo = PPO(self.policy, config.ppo, seed=r.seed)
+        self.num_envs, self.steps = r.num_envs, r.steps_per_env
+        self.dt = config.env.simulation.control_period
+        self.iteration = 0
+        self.rng = np.random.default_rng([r.seed, 1])
+        admit = self._admit if config.env.admission else None
+        robots = list(config.env.robots)
+        self.robot_curriculum = RobotCurriculum(robots, config.robot_curriculum, np.random.default_rng([r.seed, 2]),
+                                                admit=admit)
+        self.terrain_curriculum = TerrainCurriculum(robots, config.terrain_curriculum,
+                                                    np.random.default_rng([r.seed, 3]))
+        self.robot_scores, self.terrain_scores = TrackingScores(), TrackingScores()
+        self.seconds_since_curriculum_update = 0.0
+        self.curriculum_updates = 0
+        if resume:
+            self._restore()
+        else:
+            save_config(config, self.run_dir / "config.yaml")
+        sizes = {"actor": self.networks.actor.mlp.input_size, "critic": self.networks.critic.mlp.input_size,
+                 "history": HISTORY_SIZE}
+        self.ppo.init_storage(self.steps, self.num_envs, sizes, 12)
+        # Worker streams depend on where the run (re)starts, so a resumed run does not replay them.
+        specs = [WorkerSpec(config_to_dict(config), i, k, seed=r.seed * 1_000_003 + self.iteration)
+                 for i, k in enumerate(_split(self.num_envs, r.workers))]
+        self.pool = make_pool(r.backend, specs, r.worker_timeout_s, r.max_worker_restarts, self._event,
+                              r.ray_address)
+        self._writer = None
+        if r.tensorboard:
+            from torch.utils.tensorboard import SummaryWriter
+            self._writer = SummaryWriter(str(self.run_dir / "tensorboard"))
+
+    # --- curricula ----------------------------------------------------------------------------
+    @staticmethod
+    def _admit(morphology) -> bool:
+        return not stand_test(morphology).fell
+
+    def curriculum_snapshot(self) -> dict:
+        """What the workers draw from: every live configuration with its id."""
+        robots, terrains = {}, {}
+        for robot, pf in self.robot_curriculum.filters.items():
+            robots[robot] = [(int(pf.particle_id(s)), self.robot_curriculum.morphology(robot, s))
+                             for s in range(pf.num_particles)]
+            terrains[robot] = {}
+            for kind in self.config.env.terrain_kinds:
+                tf = self.terrain_curriculum.filters[(robot, kind)]
+                terrains[robot][kind] = [(int(tf.particle_id(s)), self.terrain_curriculum.config_for(robot, kind, s))
+                                         for s in range(tf.num_particles)]
+        return {"robots": robots, "terrains": terrains}
+
+    # --- one iteration ------------------------------------------------------------------------
+    def _event(self, message: str) -> None:
+        self.log(message)
+        with open(self.run_dir / "events.jsonl", "a") as f:
+            f.write(json.dumps({"time": time.time(), "iteration": self.iteration, "message": message}) + "\n")
+
+    def iterate(self, after_dispatch=None) -> dict:
+        t0 = time.perf_counter()
+        weights = {k: v.detach().cpu().numpy() for k, v in self.networks.state_dict().items()}
+        snapshot = self.curriculum_snapshot()
+        requests = [RolloutRequest(self.iteration, self.steps, weights, snapshot) for _ in self.pool.specs]
+        results = self.pool.collect(requests, after_dispatch)
+        t1 = time.perf_counter()
+
+        cat = lambda name: torch.from_numpy(np.concatenate([getattr(r, name) for r in results], axis=1))
+        observations = {"actor": cat("actor"), "critic": cat("critic"), "history": cat("history")}
+        offsets = np.cumsum([0] + [r.actions.shape[1] for r in results])
+        timeout_index = np.concatenate([r.timeout_index + [0, offsets[i]] for i, r in enumerate(results)])
+        timeout_critic = np.concatenate([r.timeout_critic for r in results])
+        last = {"critic": torch.from_numpy(np.concatenate([r.last_critic for r in results])),
+                "history": torch.from_numpy(np.concatenate([r.last_history for r in results]))}
+        self.policy.update_normalizers({k: v.flatten(0, 1) for k, v in observations.items()})
+        # Bootstrap observations need only the critic; the estimator inputs are unused by value().
+        self.ppo.add_rollout(observations, cat("actions"), cat("rewards"), cat("dones").float(),
+                             {"critic": torch.from_numpy(timeout_critic)}, torch.from_numpy(timeout_index))
+        self.ppo.compute_returns(last)
+        stats = self.ppo.update()
+        t2 = time.perf_counter()
+
+        stats.update(self._curricula(results))
+        stats.update(self._rollout_stats(results, cat))
+        stats.update({"time/collection_s": t1 - t0, "time/update_s": t2 - t1, "time/iteration_s": t2 - t0,
+                      "perf/samples_per_s": self.steps * self.num_envs / (t2 - t0),
+                      "perf/collection_samples_per_s": self.steps * self.num_envs / (t1 - t0),
+                      "workers/replacements": self.pool.restarts})
+        self.iteration += 1
+        stats["iteration"] = self.iteration
+        return stats
+
+    def _curricula(self, results) -> dict:
+        for r in results:
+            for scores, ids in ((self.robot_scores, r.robot_ids), (self.terrain_scores, r.terrain_ids)):
+                scores.add(ids.ravel(), r.is_zero.ravel(), r.nu_lin.ravel(), r.nu_zero.ravel(), self.dt)
+        self.seconds_since_curriculum_update += self.steps * self.dt
+        out = {}
+        period = self.config.robot_curriculum.particle_filter.update_period_s
+        if self.seconds_since_curriculum_update >= period:
+            robot_summary = self.robot_curriculum.update(self.robot_scores.scores())
+            terrain_summary = self.terrain_curriculum.update(self.terrain_scores.scores())
+            self.robot_scores.reset()
+            self.terrain_scores.reset()
+            self.seconds_since_curriculum_update = 0.0
+            self.curriculum_updates += 1
+            kinds = set(self.config.env.terrain_kinds)
+            for robot, s in robot_summary.items():
+                out[f"curriculum/{robot}/tr_lin_mean"] = s["mean_tr_lin"]
+                out[f"curriculum/{robot}/lin_in_band_fraction"] = s["lin_in_band"]
+                out[f"curriculum/{robot}/fresh"] = s["fresh"]
+            for key, s in terrain_summary.items():
+                if key.split("/")[1] in kinds:
+                    out[f"curriculum/{key}/tr_lin_mean"] = s["tr_lin_mean"]
+        for key, s in self.terrain_curriculum.summary().items():
+            if key.split("/")[1] in self.config.env.terrain_kinds:
+                out[f"curriculum/{key}/sr"] = s["sr"]
+        out["curriculum/updates"] = self.curriculum_updates
+        return out
+
+    def _rollout_stats(self, results, cat) -> dict:
+        terms = cat("reward_terms").double().mean(dim=(0, 1))
+        out = {f"reward/{name}": float(v) for name, v in zip(REWARD_TERMS, terms)}
+        out["reward/total_per_step"] = float(cat("rewards").double().mean())
+        episodes = [e for r in results for e in r.episodes]
+        out["episode/count"] = len(episodes)
+        if episodes:
+            out["episode/length_s"] = float(np.mean([e["length"] for e in episodes])) * self.dt
+            out["episode/return"] = float(np.mean([e["return"] for e in episodes]))
+            out["episode/terminated_fraction"] = float(np.mean([e["terminated"] for e in episodes]))
+            out["episode/timed_out_fraction"] = float(np.mean([e["timed_out"] for e in episodes]))
+        out["sim/failures"] = sum(r.stats["sim_failures"] for r in results)
+        out["sim/builds"] = sum(r.stats["builds"] for r in results)
+        worker_seconds = [r.stats["seconds"] for r in results]
+        out["perf/worker_samples_per_s"] = float(np.mean([r.stats["steps"] / s for r, s in zip(results, worker_seconds)]))
+        return out
+
+    # --- the loop -----------------------------------------------------------------------------
+    def train(self, iterations: int | None = None, after_dispatch=None) -> dict:
+        """Run up to `iterations` (default: runner.iterations) in total; returns the final summary."""
+        target = self.config.runner.iterations if iterations is None else int(iterations)
+        progress = None
+        if self.config.runner.progress:
+            from tqdm import tqdm
+            progress = tqdm(total=target, initial=self.iteration, unit="it", dynamic_ncols=True, desc="ppal train")
+        stats, start = {}, time.perf_counter()
+        try:
+            while self.iteration < target:
+                stats = self.iterate(after_dispatch)
+                self._write_metrics(stats)
+                if self.iteration % self.config.runner.checkpoint_every == 0 or self.iteration == target:
+                    self.save()
+                if progress is not None:
+                    progress.set_postfix(reward=f"{stats['reward/total_per_step']:.3f}",
+                                         sps=f"{stats['perf/samples_per_s']:.0f}", refresh=False)
+                    progress.update(1)
+        finally:
+            if progress is not None:
+                progress.close()
+        return {"iterations": self.iteration, "wall_s": time.perf_counter() - start, "run_dir": str(self.run_dir),
+                "checkpoint": str(self.checkpoint_dir / f"model_{self.iteration:06d}.pt")
+                if latest_checkpoint(self.run_dir) == self.iteration else None,
+                "worker_replacements": self.pool.restarts, "last": stats}
+
+    def _write_metrics(self, stats: dict) -> None:
+        with open(self.run_dir / "metrics.jsonl", "a") as f:
+            f.write(json.dumps({k: (None if isinstance(v, float) and not math.isfinite(v) else v)
+                                for k, v in stats.items()}) + "\n")
+        if self._writer is not None:
+            for k, v in stats.items():
+                if isinstance(v, (int, float)) and math.isfinite(v) and k != "iteration":
+                    self._writer.add_scalar(k, v, self.iteration)
+            self._writer.flush()
+
+    # --- checkpoints --------------------------------------------------------------------------
+    def save(self) -> Path:
+        i = self.iteration
+        model = save_checkpoint(self.checkpoint_dir / f"model_{i:06d}.pt", self.networks, config_to_dict(self.config),
+                                extra={"iteration": i, "curriculum": self.terrain_curriculum.summary()})
+        state = {
+            "iteration": i, "ppo": self.ppo.state_dict(),
+            "curricula": json.dumps({"robots": self.robot_curriculum.state_dict(),
+                                     "terrains": self.terrain_curriculum.state_dict(),
+                                     "robot_scores": self.robot_scores.state_dict(),
+                                     "terrain_scores": self.terrain_scores.state_dict()}, default=_plain),
+            "rng": json.dumps(self.rng.bit_generator.state, default=_plain),
+            "seconds_since_curriculum_update": self.seconds_since_curriculum_update,
+            "curriculum_updates": self.curriculum_updates,
+        }
+        atomic_torch_save(state, self.checkpoint_dir / f"state_{i:06d}.pt")
+        self._prune()
+        return model
+
+    def _prune(self) -> None:
+        keep = self.config.runner.keep_checkpoints
+        iterations = sorted(int(p.stem.split("_")[1]) for p in self.checkpoint_dir.glob("state_*.pt"))
+        for i in iterations[:-keep]:
+            for prefix in ("model", "state"):
+                (self.checkpoint_dir / f"{prefix}_{i:06d}.pt").unlink(missing_ok=True)
+
+    def _restore(self) -> None:
+        i = latest_checkpoint(self.run_dir)
+        if i is None:
+            raise ValueError(f"--resume: no checkpoint pair (model_*.pt + state_*.pt) in {self.checkpoint_dir}")
+        networks, _, _ = load_checkpoint(self.checkpoint_dir / f"model_{i:06d}.pt", self.config.env.variant)
+        self.networks.load_state_dict(networks.state_dict())
+        self.networks.train()
+        state = torch.load(self.checkpoint_dir / f"state_{i:06d}.pt", weights_only=True)
+        self.ppo.load_state_dict(state["ppo"])
+        curricula = json.loads(state["curricula"])
+        self.robot_curriculum.load_state_dict(curricula["robots"])
+        self.terrain_curriculum.load_state_dict(curricula["terrains"])
+        self.robot_scores.load_state_dict(curricula["robot_scores"])
+        self.terrain_scores.load_state_dict(curricula["terrain_scores"])
+        self.rng.bit_generator.state = json.loads(state["rng"])
+        self.seconds_since_curriculum_update = float(state["seconds_since_curriculum_update"])
+        self.curriculum_updates = int(state["curriculum_updates"])
+        self.iteration = int(state["iteration"])
+        self.log(f"resumed {self.run_dir} at iteration {self.iteration}")
+
+    def close(self) -> None:
+        self.pool.close()
+        if self._writer is not None:
+            self._writer.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+def _plain(value):
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    if isinstance(value, (np.floating,)):
+        return float(value)
+    raise TypeError(f"not JSON-able: {type(value).__name__}")
+
+
+def resume_config(run_dir) -> TrainConfig:
+    path = Path(run_dir) / "config.yaml"
+    if not path.is_file():
+        raise ValueError(f"--resume: {run_dir} has no config.yaml (not a run directory)")
+    return load_config(path)

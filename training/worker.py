@@ -1,0 +1,191 @@
+"""A rollout worker: K environment slots in one process, stepped with the stochastic Policy LeafSystem.
+
+A worker is built from a *recipe* (:class:`WorkerSpec`: the resolved config as
+plain data, its index, how many slots, a seed): never from pickled Diagrams or
+Contexts. Each iteration it receives a :class:`RolloutRequest` — the current
+weights as numpy arrays and a snapshot of the curricula (the morphologies and
+terrain configurations in play, with their ids) — loads the weights into
+every slot's Context, steps all slots ``steps`` control periods and returns a
+:class:`RolloutResult` of numpy arrays. Episodes run across iterations; a
+slot that reaches its rebuild period draws a new (robot, terrain) pair from
+the snapshot at its next episode boundary.
+
+Every draw (which configuration, the episode seeds) comes from the worker's
+generator ``default_rng([seed, index, generation])``; ``generation`` counts
+replacements, so a replaced worker does not replay its predecessor's streams.
+"""
+
+import os
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+
+from models.reference_robots import reference_robot
+from models.terrain.factory import KIND_PROBABILITIES, terrain_from_config
+from systems.networks import NetworkConfig, make_networks
+from systems.reward_terms import REWARD_TERMS
+from training.config import config_from_dict
+from training.curriculum import tracking_indicators
+from training.env import EnvSlot, World
+
+
+@dataclass
+class WorkerSpec:
+    config: dict
+    index: int
+    num_envs: int
+    seed: int
+    generation: int = 0
+
+
+@dataclass
+class RolloutRequest:
+    iteration: int
+    steps: int
+    weights: dict  # networks.state_dict() as numpy arrays
+    curriculum: dict  # {"robots": {robot: [(id, Morphology)]}, "terrains": {robot: {kind: [(id, config)]}}}
+
+
+@dataclass
+class RolloutResult:
+    """(T, K, ...) arrays of one worker's slots, in step order."""
+
+    actor: np.ndarray
+    critic: np.ndarray
+    history: np.ndarray
+    actions: np.ndarray
+    rewards: np.ndarray
+    reward_terms: np.ndarray
+    dones: np.ndarray
+    timeouts: np.ndarray
+    timeout_index: np.ndarray  # (M, 2): (t, k) of time-outs
+    timeout_critic: np.ndarray  # (M, C): o^v of the state each of those episodes was cut in
+    last_critic: np.ndarray  # (K, C)
+    last_history: np.ndarray  # (K, 270)
+    robot_ids: np.ndarray  # (T, K) robot configuration id of each step
+    terrain_ids: np.ndarray  # (T, K)
+    is_zero: np.ndarray
+    nu_lin: np.ndarray
+    nu_zero: np.ndarray
+    episodes: list = field(default_factory=list)  # finished episodes: dicts
+    stats: dict = field(default_factory=dict)
+
+
+class RolloutWorker:
+    def __init__(self, spec: WorkerSpec):
+        os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+        torch.set_num_threads(1)
+        self.spec = spec
+        self.config = config_from_dict(spec.config)
+        self.rng = np.random.default_rng([spec.seed, spec.index, spec.generation])
+        runner = self.config.runner
+        self.variant = self.config.env.variant
+        self.networks = make_networks(self.variant, 0, NetworkConfig(action_std=runner.action_std,
+                                                                     learn_action_std=runner.learn_action_std))
+        self.slots = [EnvSlot(self.config.env, self.config.rewards, self.networks, self.variant)
+                      for _ in range(spec.num_envs)]
+        kinds = list(self.config.env.terrain_kinds)
+        p = np.array([KIND_PROBABILITIES[k] for k in kinds])
+        self._kinds, self._kind_p = kinds, p / p.sum()
+        self._next_obs: list = [None] * spec.num_envs
+        self._episodes = [self._new_episode() for _ in range(spec.num_envs)]
+
+    # --- episodes -------------------------------------------------------------------------------
+    @staticmethod
+    def _new_episode() -> dict:
+        return {"length": 0, "return": 0.0, "terms": np.zeros(len(REWARD_TERMS))}
+
+    def _draw_world(self, curriculum: dict) -> World:
+        robots = sorted(curriculum["robots"])
+        robot = robots[int(self.rng.integers(len(robots)))]
+        configs = curriculum["robots"][robot]
+        robot_id, morphology = configs[int(self.rng.integers(len(configs)))]
+        kind = self._kinds[int(self.rng.choice(len(self._kinds), p=self._kind_p))]
+        terrains = curriculum["terrains"][robot][kind]
+        terrain_id, terrain_config = terrains[int(self.rng.integers(len(terrains)))]
+        return World(robot, int(robot_id), morphology, kind, int(terrain_id), terrain_from_config(kind, terrain_config))
+
+    def _start_episode(self, k: int, curriculum: dict) -> None:
+        slot = self.slots[k]
+        if slot.needs_rebuild:
+            slot.build(self._draw_world(curriculum), seed=int(self.rng.integers(2**31)))
+        slot.reset(int(self.rng.integers(2**31)))
+        self._next_obs[k] = slot.observe()
+        self._episodes[k] = self._new_episode()
+
+    # --- one iteration --------------------------------------------------------------------------
+    def set_weights(self, weights: dict) -> None:
+        self.networks.load_state_dict({k: torch.as_tensor(v) for k, v in weights.items()})
+        for slot in self.slots:
+            slot.set_weights(self.networks)
+
+    def collect(self, request: RolloutRequest) -> RolloutResult:
+        start = time.perf_counter()
+        self.set_weights(request.weights)
+        builds_before = sum(s.builds for s in self.slots)
+        failures_before = sum(s.failures for s in self.slots)
+        for k in range(len(self.slots)):
+            if self._next_obs[k] is None:
+                self._start_episode(k, request.curriculum)
+        T, K = request.steps, len(self.slots)
+        critic_size = len(self._next_obs[0][0])
+        actor_size = self.networks.actor.mlp.input_size
+        out = {
+            "actor": np.zeros((T, K, actor_size), np.float32), "critic": np.zeros((T, K, critic_size), np.float32),
+            "history": np.zeros((T, K, 270), np.float32), "actions": np.zeros((T, K, 12), np.float32),
+            "rewards": np.zeros((T, K), np.float32), "reward_terms": np.zeros((T, K, len(REWARD_TERMS)), np.float32),
+            "dones": np.zeros((T, K), bool), "timeouts": np.zeros((T, K), bool),
+            "robot_ids": np.zeros((T, K), np.int64), "terrain_ids": np.zeros((T, K), np.int64),
+            "is_zero": np.zeros((T, K), bool), "nu_lin": np.zeros((T, K)), "nu_zero": np.zeros((T, K)),
+        }
+        timeout_index, timeout_critic, episodes = [], [], []
+        weights = self.config.rewards
+        max_lin = (self.config.env.commands.v_x_max, self.config.env.commands.v_y_max)
+        for t in range(T):
+            for k, slot in enumerate(self.slots):
+                critic, history = self._next_obs[k]
+                world = slot.world
+                step = slot.step()
+                terminated = step.terminated and not step.failed
+                # The paper's total: the 13 weighted terms plus the one-off penalty on early termination.
+                reward = 0.0 if step.failed else float(step.reward_terms.sum()) + weights.termination * terminated
+                is_zero, nu_lin, nu_zero = tracking_indicators(step.command[None], step.base_lin_vel[None],
+                                                               np.array([step.base_yaw_rate]), max_lin)
+                out["actor"][t, k], out["critic"][t, k], out["history"][t, k] = step.actor_observation, critic, history
+                out["actions"][t, k], out["rewards"][t, k], out["reward_terms"][t, k] = \
+                    step.action, reward, step.reward_terms
+                out["robot_ids"][t, k], out["terrain_ids"][t, k] = world.robot_config_id, world.terrain_config_id
+                out["is_zero"][t, k], out["nu_lin"][t, k], out["nu_zero"][t, k] = is_zero[0], nu_lin[0], nu_zero[0]
+                if step.failed:  # a broken simulation says nothing about tracking
+                    out["nu_lin"][t, k] = out["nu_zero"][t, k] = np.nan
+                episode = self._episodes[k]
+                episode["length"] += 1
+                episode["return"] += reward
+                episode["terms"] += step.reward_terms
+                done = step.terminated or step.timed_out
+                out["dones"][t, k], out["timeouts"][t, k] = done, step.timed_out
+                if done:
+                    if step.timed_out:
+                        timeout_index.append((t, k))
+                        timeout_critic.append(slot.observe()[0])
+                    episodes.append({"robot": world.robot, "terrain": world.terrain_kind,
+                                     "length": episode["length"], "return": episode["return"],
+                                     "terms": dict(zip(REWARD_TERMS, episode["terms"].tolist())),
+                                     "terminated": bool(terminated), "failed": bool(step.failed),
+                                     "timed_out": bool(step.timed_out)})
+                    self._start_episode(k, request.curriculum)
+                else:
+                    self._next_obs[k] = slot.observe()
+        elapsed = time.perf_counter() - start
+        return RolloutResult(
+            **out,
+            timeout_index=np.array(timeout_index, np.int64).reshape(-1, 2),
+            timeout_critic=np.array(timeout_critic, np.float32).reshape(-1, critic_size),
+            last_critic=np.array([o[0] for o in self._next_obs], np.float32),
+            last_history=np.array([o[1] for o in self._next_obs], np.float32),
+            episodes=episodes,
+            stats={"seconds": elapsed, "steps": T * K, "builds": sum(s.builds for s in self.slots) - builds_before,
+                   "sim_failures": sum(s.failures for s in self.slots) - failures_before, "pid": os.getpid(),
+                   "worker": self.spec.index, "generation": self.spec.generation})
