@@ -1,0 +1,223 @@
+"""Training end to end: configs, the RewardSystem in a real plant, rollout workers, the smoke run with
+resume, a worker killed mid-iteration, and the Ray backend."""
+
+import dataclasses
+import json
+import os
+import signal
+
+import numpy as np
+import pytest
+import torch
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource
+
+from diagrams.cli import main
+from diagrams.simulation import make_simulation_diagram
+from diagrams.standing import standing_joint_targets
+from models.reference_robots import reference_robot
+from models.terrain.factory import FlatConfig
+from systems.networks import make_networks
+from systems.reward import RewardSystem
+from systems.reward_terms import REWARD_TERMS, RewardWeights
+from training.config import (TrainConfig, config_from_dict, config_to_dict, dump_config, load_config, named_config,
+                             validate)
+from training.runner import Runner, latest_checkpoint
+from training.worker import RolloutRequest, RolloutWorker, WorkerSpec
+
+
+# --- configs ----------------------------------------------------------------------------------------
+def test_shipped_configs_load_with_the_papers_numbers():
+    for name, variant in (("moral", "moral"), ("moral_blind", "moral_blind"), ("moral_plus", "moral_plus"),
+                          ("ppal", "ppal")):
+        c = named_config(name)
+        assert c.env.variant == variant
+        assert (c.ppo.gamma, c.ppo.lam, c.ppo.num_learning_epochs, c.ppo.num_mini_batches) == (0.997, 0.95, 4, 6)
+        assert (c.ppo.value_loss_coef, c.ppo.entropy_coef, c.ppo.estimator_beta) == (0.5, 0.0, 0.04)
+        assert (c.runner.num_envs, c.runner.steps_per_env) == (450, 120)
+        assert c.rewards.termination == -0.2
+        assert c.robot_curriculum.particle_filter.num_particles == 30
+        assert c.terrain_curriculum.particle_filter.num_particles == 12
+        assert c.terrain_curriculum.sampling_range.initial == 0.1
+    assert named_config("moral").env.robots == ["a1"]
+    assert named_config("ppal").env.robots == ["a1", "aliengo", "anymal_b", "anymal_c"]
+
+
+def test_config_yaml_round_trip_and_errors_name_the_field(tmp_path):
+    c = named_config("smoke")
+    path = tmp_path / "c.yaml"
+    path.write_text(dump_config(c))
+    assert load_config(path) == c
+    assert config_from_dict(config_to_dict(c)) == c
+    path.write_text("runner:\n  workers: 0\n")
+    with pytest.raises(ValueError, match="runner.workers"):
+        load_config(path)
+    path.write_text("env:\n  variant: blind\n")
+    with pytest.raises(ValueError, match="env.variant"):
+        load_config(path)
+    path.write_text("runner:\n  no_such_field: 1\n")
+    with pytest.raises(ValueError, match="no_such_field"):
+        load_config(path)
+    with pytest.raises(ValueError, match="unknown config"):
+        named_config("nope")
+    with pytest.raises(ValueError, match="runner.backend"):
+        validate(dataclasses.replace(c, runner=dataclasses.replace(c.runner, backend="slurm")))
+
+
+# --- the RewardSystem on a real plant -------------------------------------------------------------
+def _standing_reward_diagram(morphology, q_des, base_quat=None):
+    sim = make_simulation_diagram(morphology)
+    builder = DiagramBuilder()
+    builder.AddSystem(sim.diagram)
+    reward = builder.AddSystem(RewardSystem(morphology, sim.terrain, sim.indices, RewardWeights()))
+    q_source = builder.AddSystem(ConstantVectorSource(q_des))
+    command = builder.AddSystem(ConstantVectorSource(np.zeros(3)))
+    builder.Connect(q_source.get_output_port(), sim.diagram.GetInputPort("joint_position_command"))
+    builder.Connect(q_source.get_output_port(), reward.GetInputPort("joint_position_command"))
+    builder.Connect(command.get_output_port(), reward.GetInputPort("velocity_command"))
+    for name in ("robot_state", "net_actuation", "body_poses", "body_spatial_velocities", "contact_results"):
+        builder.Connect(sim.diagram.GetOutputPort(name), reward.GetInputPort(name))
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    positions = sim.spawn_positions()
+    if base_quat is not None:
+        positions[0:4] = base_quat
+        positions[6] += 0.3
+    sim.set_spawn_state(context, positions)
+    simulator.Initialize()
+    return diagram, simulator, reward
+
+
+def test_reward_system_scores_a_standing_robot_under_a_zero_command():
+    m = reference_robot("a1")
+    diagram, simulator, reward = _standing_reward_diagram(m, standing_joint_targets(m))
+    simulator.AdvanceTo(1.5)
+    context = reward.GetMyContextFromRoot(simulator.get_context())
+    terms = dict(zip(REWARD_TERMS, reward.GetOutputPort("reward_terms").Eval(context)))
+    dt = 0.01
+    # Standing still under a zero command: velocity rewards at their maximum (weights x dt) ...
+    assert terms["lin_vel"] == pytest.approx(3.0 * dt, rel=1e-3)
+    assert terms["ang_vel"] == pytest.approx(1.5 * dt, rel=1e-3)
+    # ... constant q_des: both action-rate terms exactly zero; no foot in the air: no air-time penalty.
+    assert terms["action_smoothness"] == 0.0 and terms["action_smoothness_2"] == 0.0
+    assert terms["air_time"] == 0.0
+    # Holding the standing targets costs torque (gravity), the penalty is tau^2 weighted.
+    tau = diagram.GetSubsystemByName(diagram.GetSystems()[0].get_name()).GetOutputPort("net_actuation").Eval(
+        diagram.GetSystems()[0].GetMyContextFromRoot(simulator.get_context()))
+    assert terms["joint_torque"] == pytest.approx(-3.5e-5 * dt * float(tau @ tau), rel=1e-6)
+    assert abs(terms["joint_acceleration"]) < 1e-6
+    assert reward.GetOutputPort("termination").Eval(context)[0] == 0.0
+    assert np.array_equal(reward.GetOutputPort("foot_contact").Eval(context), np.ones(4))
+
+
+def test_reward_system_terminates_a_robot_on_its_back():
+    m = reference_robot("a1")
+    _, simulator, reward = _standing_reward_diagram(m, np.array(m.nominal_q), base_quat=[0.0, 1.0, 0.0, 0.0])
+    simulator.AdvanceTo(1.0)
+    context = reward.GetMyContextFromRoot(simulator.get_context())
+    assert reward.GetOutputPort("termination").Eval(context)[0] == 1.0
+
+
+# --- a rollout worker in this process ---------------------------------------------------------------
+def _tiny_config(**runner):
+    c = named_config("smoke")
+    env = dataclasses.replace(c.env, robots=["a1"], terrain_kinds=["flat"], episode_length_s=0.1)
+    return dataclasses.replace(c, env=env, runner=dataclasses.replace(c.runner, **runner))
+
+
+def _request(config, steps=25):
+    networks = make_networks(config.env.variant, 0)
+    weights = {k: v.numpy() for k, v in networks.state_dict().items()}
+    curriculum = {"robots": {"a1": [(0, reference_robot("a1"))]}, "terrains": {"a1": {"flat": [(5, FlatConfig())]}}}
+    return RolloutRequest(0, steps, weights, curriculum)
+
+
+def test_worker_rollout_shapes_time_outs_and_reproducibility():
+    config = _tiny_config()
+    spec = WorkerSpec(config_to_dict(config), index=0, num_envs=2, seed=3)
+    a, b = RolloutWorker(spec).collect(_request(config)), RolloutWorker(spec).collect(_request(config))
+    T, K = 25, 2
+    assert a.actor.shape == (T, K, 77) and a.critic.shape == (T, K, 221) and a.history.shape == (T, K, 270)
+    assert a.actions.shape == (T, K, 12) and a.reward_terms.shape == (T, K, 13)
+    # 0.1 s episodes = 10 steps: episodes that survive end in time-outs, bootstrapped with their final o^v.
+    assert a.timeouts.sum() == len(a.timeout_index) == len(a.timeout_critic)
+    assert np.all(a.dones[a.timeouts])
+    if len(a.timeout_index):
+        t, k = a.timeout_index[0]
+        assert a.timeouts[t, k]
+    # The reward is the weighted terms plus the termination penalty.
+    terminated = a.dones & ~a.timeouts
+    assert np.allclose(a.rewards, a.reward_terms.sum(axis=2) - 0.2 * terminated, atol=1e-6)
+    assert np.all(a.robot_ids == 0) and np.all(a.terrain_ids == 5)
+    # Same recipe, same streams: identical rollouts.
+    for name in ("actor", "critic", "actions", "rewards", "dones"):
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+    # The executed actions come from the stochastic Policy: not the deterministic mean.
+    assert np.std(a.actions) > 0.1
+
+
+# --- the smoke run, resumed ---------------------------------------------------------------------------
+def _metrics(run_dir):
+    return [json.loads(line) for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
+
+
+def test_smoke_training_checkpoints_and_resumes(tmp_path, capsys):
+    run_dir = tmp_path / "run"
+    assert main(["train", "--config", "smoke", "--run-dir", str(run_dir), "--json"]) == 0
+    first = json.loads(capsys.readouterr().out)
+    assert first["iterations"] == 2 and first["checkpoint"].endswith("model_000002.pt")
+    assert latest_checkpoint(run_dir) == 2
+    original = (run_dir / "config.yaml").read_text()
+    saved_state = torch.load(run_dir / "checkpoints" / "state_000002.pt", weights_only=True)
+
+    with Runner(load_config(run_dir / "config.yaml"), run_dir, resume=True, log=lambda m: None) as runner:
+        # Everything the run had is back: iteration, optimiser, learning rate, curricula.
+        assert runner.iteration == 2
+        assert runner.ppo.learning_rate == saved_state["ppo"]["learning_rate"]
+        assert json.loads(saved_state["curricula"])["robots"] == json.loads(
+            json.dumps(runner.robot_curriculum.state_dict(), default=lambda x: x.tolist()))
+        assert runner.config == load_config(run_dir / "config.yaml")
+
+    assert main(["train", "--resume", str(run_dir), "--iterations", "4", "--json"]) == 0
+    resumed = json.loads(capsys.readouterr().out)
+    assert resumed["iterations"] == 4 and latest_checkpoint(run_dir) == 4
+    assert (run_dir / "config.yaml").read_text() == original  # the resolved config is the run's record
+    metrics = _metrics(run_dir)
+    assert [m["iteration"] for m in metrics] == [1, 2, 3, 4]
+    assert all(np.isfinite(m["loss/value"]) and m["perf/samples_per_s"] > 0 for m in metrics)
+    assert all(f"reward/{t}" in metrics[-1] for t in REWARD_TERMS)
+    assert sorted(p.name for p in (run_dir / "checkpoints").glob("model_*.pt")) == [
+        "model_000002.pt", "model_000003.pt", "model_000004.pt"]  # keep_checkpoints: 3
+    assert any((run_dir / "tensorboard").iterdir())
+    # A resumed run keeps its config: changing what the run is made of is refused, naming the option.
+    assert main(["train", "--resume", str(run_dir), "--envs", "4"]) == 2
+    assert "--envs" in capsys.readouterr().err
+
+
+def test_a_killed_worker_is_replaced_and_training_goes_on(tmp_path):
+    config = named_config("smoke")
+    killed = []
+
+    def kill_first_worker(pool):
+        if not killed:
+            killed.append(pool.pids[0])
+            os.kill(pool.pids[0], signal.SIGKILL)
+
+    with Runner(config, tmp_path / "run", log=lambda m: None) as runner:
+        summary = runner.train(after_dispatch=kill_first_worker)
+        assert summary["iterations"] == 2 and runner.pool.restarts == 1
+        assert runner.pool.pids[0] != killed[0]
+    events = [json.loads(line) for line in (tmp_path / "run" / "events.jsonl").read_text().splitlines()]
+    assert len(events) == 1 and "worker 0 replaced" in events[0]["message"]
+
+
+def test_ray_backend_runs_the_smoke_config(tmp_path):
+    pytest.importorskip("ray")
+    config = named_config("smoke")
+    config = dataclasses.replace(config, runner=dataclasses.replace(config.runner, backend="ray"))
+    with Runner(config, tmp_path / "run", log=lambda m: None) as runner:
+        summary = runner.train()
+    assert summary["iterations"] == 2 and latest_checkpoint(tmp_path / "run") == 2
+    assert all(np.isfinite(m["loss/surrogate"]) for m in _metrics(tmp_path / "run"))
