@@ -10,9 +10,9 @@ never reach the actor's path.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
-from pydrake.common.eigen_geometry import Quaternion
-from pydrake.math import RotationMatrix
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 PROPRIOCEPTION_SIZE = 31
@@ -20,9 +20,16 @@ ROBOT_STATE_SIZE = 37
 
 
 def quaternion_to_rotation(quat_wxyz: np.ndarray) -> np.ndarray:
-    """R_WB (3x3) of a (not necessarily unit) quaternion wxyz."""
-    q = np.asarray(quat_wxyz, float)
-    return RotationMatrix(Quaternion(q / np.linalg.norm(q))).matrix()
+    """R_WB (3x3) of a (not necessarily unit) quaternion wxyz.
+
+    The closed form in numpy: it runs several times per control step, and going
+    through pydrake's RotationMatrix(Quaternion) costs about 10x more.
+    """
+    w, x, y, z = np.asarray(quat_wxyz, float) / math.sqrt(float(np.dot(quat_wxyz, quat_wxyz)))
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
 
 
 def robot_state_to_proprioception(x: np.ndarray) -> np.ndarray:

@@ -7,7 +7,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.multibody.plant import ContactResults
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from models.kinematics import nominal_standing_height
 from models.morphology import LEG_NAMES, NUM_JOINTS
@@ -94,6 +94,12 @@ class RewardSystem(LeafSystem):
         self._swing_time = self.DeclareDiscreteState(NUM_FEET)
         self._primed = self.DeclareDiscreteState(1)
         self.DeclarePeriodicDiscreteUpdateEvent(self._dt, 0.0, self.DoStorePast)
+        # Every output and the update classify the contacts: once per contact-results change.
+        self._contacts_cache = self.DeclareCacheEntry(
+            description="foot contacts (4) and the termination flag",
+            value_producer=ValueProducer(allocate=lambda: AbstractValue.Make(np.zeros(NUM_FEET + 1)),
+                                         calc=self.CalcContactSummary),
+            prerequisites_of_calc={self._contacts_port.ticket()})
 
         self.DeclareVectorOutputPort("reward_terms", len(REWARD_TERMS), self.CalcRewardTerms)
         self.DeclareVectorOutputPort("termination", 1, self.CalcTermination)
@@ -104,12 +110,13 @@ class RewardSystem(LeafSystem):
         return self._weights
 
     # --- helpers ------------------------------------------------------------------------------
-    def _contact_summary(self, context):
-        return summarize_contacts(self._contacts_port.Eval(context), self._indices)
+    def CalcContactSummary(self, context, value) -> None:
+        summary = summarize_contacts(self._contacts_port.Eval(context), self._indices)
+        feet = [float(g in summary.foot_ground) for g in self._indices.foot_geometry_by_leg]
+        value.set_value(np.array(feet + [float(bool(summary.non_foot_ground) or bool(summary.self_collision))]))
 
     def _foot_contact(self, context) -> np.ndarray:
-        ground = self._contact_summary(context).foot_ground
-        return np.array([float(g in ground) for g in self._indices.foot_geometry_by_leg])
+        return self._contacts_cache.Eval(context)[:NUM_FEET]
 
     def _past(self, context) -> dict[str, np.ndarray]:
         """The stored past, or the present where nothing is stored yet (first tick of an episode)."""
@@ -136,14 +143,15 @@ class RewardSystem(LeafSystem):
         touchdown = in_contact & ~was_in_contact
         poses = self._poses_port.Eval(context)
         velocities = self._velocities_port.Eval(context)
-        foot_v = np.empty((NUM_FEET, 2))
+        w, v, r = np.empty((NUM_FEET, 3)), np.empty((NUM_FEET, 3)), np.empty((NUM_FEET, 3))
         for i, b in enumerate(self._indices.shank_body_indices):
             V = velocities[int(b)]
-            r_W = poses[int(b)].rotation().multiply(self._foot_centers[i])
-            foot_v[i] = (V.translational() + np.cross(V.rotational(), r_W))[:2]
+            w[i], v[i] = V.rotational(), V.translational()
+            r[i] = poses[int(b)].rotation().multiply(self._foot_centers[i])
+        foot_v = (v + np.cross(w, r))[:, :2]  # velocity of each foot sphere centre, world xy
         base_xy = x[4:6].reshape(1, 2)
         one = lambda a: np.asarray(a, float)[None]
-        return RewardInputs(
+        return RewardInputs.trusted(
             command=one(self._command_port.Eval(context)),
             base_lin_vel=one(R_WB.T @ x[22:25]),
             base_ang_vel=one(R_WB.T @ x[19:22]),
@@ -165,8 +173,7 @@ class RewardSystem(LeafSystem):
         output.SetFromVector(np.array([terms[name][0] for name in REWARD_TERMS]))
 
     def CalcTermination(self, context, output: BasicVector) -> None:
-        summary = self._contact_summary(context)
-        output.SetAtIndex(0, float(bool(summary.non_foot_ground) or bool(summary.self_collision)))
+        output.SetAtIndex(0, self._contacts_cache.Eval(context)[NUM_FEET])
 
     def CalcFootContact(self, context, output: BasicVector) -> None:
         output.SetFromVector(self._foot_contact(context))

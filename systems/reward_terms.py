@@ -162,6 +162,15 @@ class RewardInputs:
     dt: float
     """Control period, s (> 0)."""
 
+    @classmethod
+    def trusted(cls, **fields) -> "RewardInputs":
+        """Build without the shape and finiteness checks, for a caller that always passes correctly
+        shaped float/bool arrays (the RewardSystem, every control step: the checks cost more than
+        the 13 terms). Anything else should use the checked constructor."""
+        inputs = cls.__new__(cls)
+        inputs.__dict__.update(fields)
+        return inputs
+
     def __post_init__(self):
         if isinstance(self.dt, bool) or not isinstance(self.dt, (int, float)) or not (
                 math.isfinite(self.dt) and self.dt > 0):

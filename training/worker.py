@@ -141,6 +141,8 @@ class RolloutWorker:
             "is_zero": np.zeros((T, K), bool), "nu_lin": np.zeros((T, K)), "nu_zero": np.zeros((T, K)),
         }
         timeout_index, timeout_critic, episodes = [], [], []
+        command, base_velocity = np.zeros((T, K, 3)), np.zeros((T, K, 3))
+        yaw_rate, failed = np.zeros((T, K)), np.zeros((T, K), bool)
         weights = self.config.rewards
         max_lin = (self.config.env.commands.v_x_max, self.config.env.commands.v_y_max)
         for t in range(T):
@@ -151,15 +153,13 @@ class RolloutWorker:
                 terminated = step.terminated and not step.failed
                 # The paper's total: the 13 weighted terms plus the one-off penalty on early termination.
                 reward = 0.0 if step.failed else float(step.reward_terms.sum()) + weights.termination * terminated
-                is_zero, nu_lin, nu_zero = tracking_indicators(step.command[None], step.base_lin_vel[None],
-                                                               np.array([step.base_yaw_rate]), max_lin)
                 out["actor"][t, k], out["critic"][t, k], out["history"][t, k] = step.actor_observation, critic, history
                 out["actions"][t, k], out["rewards"][t, k], out["reward_terms"][t, k] = \
                     step.action, reward, step.reward_terms
                 out["robot_ids"][t, k], out["terrain_ids"][t, k] = world.robot_config_id, world.terrain_config_id
-                out["is_zero"][t, k], out["nu_lin"][t, k], out["nu_zero"][t, k] = is_zero[0], nu_lin[0], nu_zero[0]
-                if step.failed:  # a broken simulation says nothing about tracking
-                    out["nu_lin"][t, k] = out["nu_zero"][t, k] = np.nan
+                command[t, k], base_velocity[t, k], yaw_rate[t, k] = \
+                    step.command, step.base_lin_vel, step.base_yaw_rate
+                failed[t, k] = step.failed
                 episode = self._episodes[k]
                 episode["length"] += 1
                 episode["return"] += reward
@@ -178,6 +178,11 @@ class RolloutWorker:
                     self._start_episode(k, request.curriculum)
                 else:
                     self._next_obs[k] = slot.observe()
+        # The curricula's tracking indicators, for all steps at once.
+        is_zero, nu_lin, nu_zero = tracking_indicators(command.reshape(-1, 3), base_velocity.reshape(-1, 3),
+                                                       yaw_rate.reshape(-1), max_lin)
+        out["is_zero"], out["nu_lin"], out["nu_zero"] = (a.reshape(T, K) for a in (is_zero, nu_lin, nu_zero))
+        out["nu_lin"][failed] = out["nu_zero"][failed] = np.nan  # a broken simulation says nothing about tracking
         elapsed = time.perf_counter() - start
         return RolloutResult(
             **out,
