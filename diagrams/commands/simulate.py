@@ -140,17 +140,7 @@ def run(args) -> int:
 
 
 def _load_networks(variant_name: str, checkpoint, seed: int):
-    """(networks, description): from a checkpoint, or freshly initialised (and say so)."""
-    import sys
+    """(networks, description): the shared default rule of diagrams/default_controller.py."""
+    from diagrams.default_controller import resolve_networks
 
-    from systems.checkpoint import load_checkpoint
-    from systems.networks import make_networks
-    from systems.variants import variant
-
-    variant(variant_name)  # unknown names list the known ones
-    if checkpoint is None:
-        print(f"ppal simulate: no --checkpoint: {variant_name} runs freshly initialised (untrained) networks "
-              f"(seed {seed})", file=sys.stderr)
-        return make_networks(variant_name, seed), f"{variant_name}_untrained"
-    networks, _, _ = load_checkpoint(checkpoint, expected_variant=variant_name)
-    return networks, f"{variant_name}:{checkpoint}"
+    return resolve_networks(variant_name, checkpoint, seed, command="ppal simulate")

@@ -1,0 +1,40 @@
+"""Which controller networks a command runs when none is named: one rule for `ppal simulate` and `ppal deploy`.
+
+Order: an explicit ``--checkpoint``; else the shipped ``checkpoints/<variant>/policy.pt``
+of the repository when it exists; else freshly initialised (untrained) networks of
+the seed, with a warning on stderr, so nobody mistakes them for a trained policy.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+DEFAULT_VARIANT = "moral_plus"  # blind actor: deploys without a height scanner
+CHECKPOINTS_DIR = Path(__file__).resolve().parents[1] / "checkpoints"
+
+
+def shipped_checkpoint(variant_name: str) -> Path:
+    return CHECKPOINTS_DIR / variant_name / "policy.pt"
+
+
+def resolve_networks(variant_name: str, checkpoint=None, seed: int = 0, command: str = "ppal",
+                     use_shipped: bool = True):
+    """(networks, description) for `variant_name`: see the module docstring for the order.
+
+    `use_shipped=False` skips the shipped checkpoint (`ppal simulate --variant` without
+    `--checkpoint` keeps meaning "fresh networks of --seed").
+    """
+    from systems.checkpoint import load_checkpoint
+    from systems.networks import make_networks
+    from systems.variants import variant
+
+    variant(variant_name)  # unknown names list the known ones
+    if checkpoint is None and use_shipped and shipped_checkpoint(variant_name).exists():
+        checkpoint = shipped_checkpoint(variant_name)
+    if checkpoint is None:
+        print(f"{command}: no --checkpoint: {variant_name} runs freshly initialised (untrained) networks "
+              f"(seed {seed})", file=sys.stderr)
+        return make_networks(variant_name, seed), f"{variant_name}_untrained"
+    networks, _, _ = load_checkpoint(checkpoint, expected_variant=variant_name)
+    return networks, f"{variant_name}:{checkpoint}"
