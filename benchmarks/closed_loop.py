@@ -13,6 +13,7 @@ from __future__ import annotations
 import time
 
 import numpy as np
+from pydrake.systems.analysis import Simulator
 
 from benchmarks.common import machine, parser, report
 from benchmarks.sim_rate import bare_plant, timed_control_rate
@@ -28,12 +29,15 @@ from systems.networks import make_networks
 def controller_tick_us(morphology, networks, ticks: int) -> dict:
     controller = make_controller(networks, "ppal", morphology.nominal_q)
     pd = JointPdController(morphology)
-    context = controller.CreateDefaultContext()
+    # The policy and history update on *periodic* events, which CalcForcedDiscreteVariableUpdate does
+    # not run: a Simulator step of one control period processes exactly one tick of each.
+    simulator = Simulator(controller)
+    context = simulator.get_mutable_context()
+    simulator.Initialize()
     pd_context = pd.CreateDefaultContext()
     qn = np.asarray(morphology.nominal_q)
     rng = np.random.default_rng(0)
     controller.GetInputPort("velocity_command").FixValue(context, [0.5, 0.0, 0.0])
-    state = context.get_mutable_discrete_state()
     times = np.empty(ticks)
     for k in range(ticks):
         proprio = np.concatenate([[1, 0, 0, 0], rng.normal(0, 0.1, 3), qn + rng.normal(0, 0.05, 12),
@@ -43,8 +47,7 @@ def controller_tick_us(morphology, networks, ticks: int) -> dict:
         pd.GetInputPort("joint_positions").FixValue(pd_context, proprio[7:19])
         pd.GetInputPort("joint_velocities").FixValue(pd_context, proprio[19:31])
         start = time.perf_counter()
-        controller.CalcForcedDiscreteVariableUpdate(context, state)  # history + estimator + actor
-        context.SetDiscreteState(state)
+        simulator.AdvanceTo((k + 1) * 0.01)  # the tick at k * 0.01: history + estimator + actor
         q_des = controller.GetOutputPort("joint_position_command").Eval(context)
         pd.GetInputPort("joint_position_command").FixValue(pd_context, q_des)
         pd.GetOutputPort("joint_torques").Eval(pd_context)

@@ -221,3 +221,16 @@ def test_ray_backend_runs_the_smoke_config(tmp_path):
         summary = runner.train()
     assert summary["iterations"] == 2 and latest_checkpoint(tmp_path / "run") == 2
     assert all(np.isfinite(m["loss/surrogate"]) for m in _metrics(tmp_path / "run"))
+
+
+def test_a_worker_that_raises_is_replaced_until_the_restart_budget_runs_out():
+    from training.pool import ProcessPool, WorkerFailed
+
+    config = _tiny_config()
+    events = []
+    request = _request(config)
+    bad = RolloutRequest(0, 5, request.weights, {"robots": {}, "terrains": {}})  # nothing to draw from
+    with ProcessPool([WorkerSpec(config_to_dict(config), 0, 1, seed=0)], max_restarts=1, log=events.append) as pool:
+        with pytest.raises(WorkerFailed, match="max_worker_restarts"):
+            pool.collect([bad])
+        assert pool.restarts == 2 and len(events) == 2 and pool.specs[0].generation == 2
