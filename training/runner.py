@@ -37,6 +37,7 @@ import numpy as np
 import torch
 
 from diagrams.admission import stand_test
+from diagrams.commands.output import to_plain
 from systems.checkpoint import atomic_torch_save, load_checkpoint, save_checkpoint
 from systems.networks import NetworkConfig, make_networks
 from systems.reward_terms import REWARD_TERMS
@@ -236,8 +237,7 @@ class Runner:
 
     def _write_metrics(self, stats: dict) -> None:
         with open(self.run_dir / "metrics.jsonl", "a") as f:
-            f.write(json.dumps({k: (None if isinstance(v, float) and not math.isfinite(v) else v)
-                                for k, v in stats.items()}) + "\n")
+            f.write(json.dumps(to_plain(stats)) + "\n")
         if self._writer is not None:
             for k, v in stats.items():
                 if isinstance(v, (int, float)) and math.isfinite(v) and k != "iteration":

@@ -12,20 +12,7 @@ from diagrams.analysis.graph import write_diagram_graph
 from diagrams.analysis.linearisation import closed_loop_linearisation
 from diagrams.analysis.properties import properties_markdown, system_properties
 from diagrams.analysis.sensitivity import heightmap_sensitivity, plot_importance
-
-
-def _plain(value):
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return _plain(value.tolist())
-    if isinstance(value, (np.floating, np.integer, np.bool_)):
-        return value.item()
-    return value
+from diagrams.commands.output import to_plain
 
 
 def plot_eigenvalues(result: dict, path) -> str:
@@ -71,7 +58,7 @@ def analyse(networks, morphology, out_dir, checkpoint: str | None = None, settle
               "controller_graph": controller_graph, "properties": properties, "linearisation": linear,
               "sensitivity": sensitivity, "plots": plots,
               "json": str(out / "analysis.json"), "report": str(out / "report.md")}
-    (out / "analysis.json").write_text(json.dumps(_plain(result), indent=1) + "\n")
+    (out / "analysis.json").write_text(json.dumps(to_plain(result), indent=1) + "\n")
     (out / "properties.md").write_text(properties_markdown(properties) + "\n")
     (out / "report.md").write_text(markdown_report(result) + "\n")
     return result

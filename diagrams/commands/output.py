@@ -3,27 +3,32 @@
 from __future__ import annotations
 
 import json
+import math
 import sys
 
 import numpy as np
 
 
-def _plain(value):
+def to_plain(value):
+    """JSON-ready data: numpy scalars and arrays become Python numbers and lists, NaN and inf
+    become None (strict JSON has no NaN), dict keys become strings."""
     if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
+        return {str(k): to_plain(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
+        return [to_plain(v) for v in value]
     if isinstance(value, np.ndarray):
-        return _plain(value.tolist())
+        return to_plain(value.tolist())
     if isinstance(value, (np.floating, np.integer, np.bool_)):
-        return value.item()
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
     return value
 
 
 def emit(result: dict, as_json: bool, human: str) -> None:
     """Print `result` as one JSON object (stdout) with --json, else the human text."""
     if as_json:
-        sys.stdout.write(json.dumps(_plain(result)) + "\n")
+        sys.stdout.write(json.dumps(to_plain(result)) + "\n")
     else:
         print(human)
 

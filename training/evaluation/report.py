@@ -11,22 +11,11 @@ from pathlib import Path
 
 from training.evaluation.plots import RMSE_COLUMNS, RMSE_HEADERS, plot_rows
 from training.evaluation.protocols import GROUP_KEYS
+from diagrams.commands.output import to_plain
 
 SCHEMA_VERSION = 1
 ROW_COLUMNS = ("segments", "successes", "sr", "sr_low", "sr_high", "falls", "tracking_failures",
                "simulated_seconds", "samples", *RMSE_COLUMNS)
-
-
-def _plain(value):
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
-    if hasattr(value, "item") and callable(value.item):
-        return value.item()
-    return value
 
 
 def _write_text(path: Path, text: str) -> None:
@@ -79,7 +68,7 @@ def write_evaluation(evaluation, out_dir) -> dict:
         "segments": [dataclasses.asdict(s) for s in evaluation.segments],
         "plots": [p.name for p in plots], "report": paths["report"].name,
     }
-    _write_text(paths["json"], json.dumps(_plain(document), indent=1) + "\n")
+    _write_text(paths["json"], json.dumps(to_plain(document), indent=1) + "\n")
     _write_text(paths["report"], markdown_report(evaluation, [p.name for p in plots]))
     return {k: ([str(p) for p in v] if isinstance(v, list) else str(v)) for k, v in paths.items()}
 
