@@ -124,3 +124,38 @@ def test_cli_robot_sim_and_deploy_run_for_a_fixed_time(capsys):
     assert main(["deploy", "--lcm-url", "bogus://", "--seconds", "0.05"]) == 2
     assert "--lcm-url" in capsys.readouterr().err
 
+
+
+@pytest.mark.parametrize("publish_heightmap", [True, False])
+def test_ppal_deployment_needs_the_heightmap_stream(publish_heightmap):
+    """PPAL reads Hn over LCM: with robot-sim's scans it runs; without them the supervisor damps
+    and latches the heightmap fault."""
+    from pydrake.lcm import DrakeLcm
+
+    from hardware_interface.messages import Channels, fault_names, make_operator_command
+    from hardware_interface.robot_sim import RobotSimConfig
+    from models.reference_robots import reference_robot
+
+    morphology, lcm, channels = reference_robot("a1"), DrakeLcm("memq://"), Channels()
+    config = HardwareConfig(supervisor=SupervisorConfig(soft_start_duration=0.3, soft_start_gain_scale=0.6,
+                                                        heightmap_timeout=0.5))
+    loop = HardwareLoop(make_hardware_diagram(morphology, make_networks("ppal", 0), "ppal", lcm, config), lcm)
+    commands = []
+    lcm.Subscribe(channels.joint_command, lambda d: commands.append(J.decode(d)))
+    robot = make_robot_sim(morphology, lcm, config=RobotSimConfig(publish_heightmap=publish_heightmap))
+    context = robot.diagram.CreateDefaultContext()
+    robot.set_initial_state(context)
+    simulator = Simulator(robot.diagram, context)
+    simulator.Initialize()
+    for k in range(121):
+        simulator.AdvanceTo(k * 0.01)
+        lcm.Publish(channels.operator_command, make_operator_command(0, k + 1, (0, 0, 0), O.REQUEST_RUN).encode())
+        assert loop.spin_once()
+    lcm.HandleSubscriptions(0)
+    status = loop.status()
+    if publish_heightmap:
+        assert status["mode_name"] == "running" and status["latched_faults"] == 0
+        assert commands[-1].mode == J.MODE_PD
+    else:
+        assert status["mode_name"] == "damping" and "heightmap" in fault_names(status["latched_faults"])
+        assert commands[-1].mode == J.MODE_DAMP

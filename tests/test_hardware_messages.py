@@ -129,3 +129,34 @@ def test_unitree_joint_order_table():
     np.testing.assert_array_equal(from_policy_order(policy, "unitree"), vendor)
     with pytest.raises(ValueError, match="joint_order"):
         to_policy_order(vendor, "boston")
+
+
+def test_unitree_joint_order_is_remapped_by_the_receiver_and_the_sender():
+    """A bridge that forwards Unitree's FR, FL, RR, RL order: ports stay in the policy's order."""
+    from hardware_interface.joint_order import from_policy_order
+    from hardware_interface.lcm_command_sender import LcmCommandSender
+    from hardware_interface.lcm_state_receiver import LcmStateReceiver
+    from hardware_interface.messages import joint_command_arrays, make_robot_state
+    from models.reference_robots import reference_robot
+
+    m = reference_robot("a1")
+    q_policy = np.asarray(m.nominal_q) + 0.01 * np.arange(12)
+    qd_policy = 0.1 * np.arange(12)
+    receiver = LcmStateReceiver(m, joint_order="unitree")
+    context = receiver.CreateDefaultContext()
+    msg = make_robot_state(10_000, 1, [1, 0, 0, 0], [0, 0, 0], from_policy_order(q_policy, "unitree"),
+                           from_policy_order(qd_policy, "unitree"), np.zeros(12))
+    receiver.get_input_port().FixValue(context, msg)
+    proprioception = receiver.GetOutputPort("proprioception").Eval(context)
+    assert np.allclose(proprioception[7:19], q_policy) and np.allclose(proprioception[19:31], qd_policy)
+    # Unitree's first joint is FR_hip: our RF_HAA, index 3 in the policy's order.
+    assert msg.q[0] == pytest.approx(q_policy[3])
+
+    sender = LcmCommandSender(joint_order="unitree")
+    sender_context = sender.CreateDefaultContext()
+    q_des = q_policy + 0.05
+    sender.GetInputPort("joint_command").FixValue(
+        sender_context, np.concatenate([[2], q_des, np.zeros(12), np.full(12, 20.0), np.ones(12), np.zeros(12)]))
+    sender.GetInputPort("command_sequence").FixValue(sender_context, [7, 1])
+    out = joint_command_arrays(sender.GetOutputPort("joint_command_message").Eval(sender_context))
+    assert np.allclose(out["q_des"], from_policy_order(q_des, "unitree"))
