@@ -15,6 +15,7 @@ generator ``default_rng([seed, index, generation])``; ``generation`` counts
 replacements, so a replaced worker does not replay its predecessor's streams.
 """
 
+import logging
 import os
 import time
 from dataclasses import dataclass, field
@@ -73,8 +74,17 @@ class RolloutResult:
     stats: dict = field(default_factory=dict)
 
 
+class _DropHalfSpaceNotice(logging.Filter):
+    """Drake warns at every plant build that half spaces do not take part in *deformable* contact; we have
+    no deformables, and a worker builds hundreds of plants: keep every other warning, drop this one."""
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        return "half spaces are not currently supported for deformable contact" not in record.getMessage()
+
+
 class RolloutWorker:
     def __init__(self, spec: WorkerSpec):
+        logging.getLogger("drake").addFilter(_DropHalfSpaceNotice())
         os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
         torch.set_num_threads(1)
         self.spec = spec
