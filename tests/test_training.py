@@ -180,6 +180,11 @@ def test_smoke_training_checkpoints_and_resumes(tmp_path, capsys):
             json.dumps(runner.robot_curriculum.state_dict(), default=lambda x: x.tolist()))
         assert runner.config == load_config(run_dir / "config.yaml")
 
+    # A crash during iteration 2's checkpoint: its files never made it (an atomic write leaves at most a
+    # temporary file), its metrics line did. The resume starts from iteration 1 and the record stays one run.
+    (run_dir / "checkpoints" / "model_000002.pt").unlink()
+    (run_dir / "checkpoints" / "state_000002.pt").rename(run_dir / "checkpoints" / ".state_000002.pt.x.tmp")
+    assert latest_checkpoint(run_dir) == 1
     assert main(["train", "--resume", str(run_dir), "--iterations", "4", "--json"]) == 0
     resumed = json.loads(capsys.readouterr().out)
     assert resumed["iterations"] == 4 and latest_checkpoint(run_dir) == 4

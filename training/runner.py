@@ -288,7 +288,20 @@ class Runner:
         self.seconds_since_curriculum_update = float(state["seconds_since_curriculum_update"])
         self.curriculum_updates = int(state["curriculum_updates"])
         self.iteration = int(state["iteration"])
+        self._truncate_metrics()
         self.log(f"resumed {self.run_dir} at iteration {self.iteration}")
+
+    def _truncate_metrics(self) -> None:
+        """Drop metrics of iterations after the checkpoint resumed from (a crash can leave some): the
+        record then reads as one run."""
+        path = self.run_dir / "metrics.jsonl"
+        if not path.exists():
+            return
+        kept = [line for line in path.read_text().splitlines()
+                if line.strip() and json.loads(line).get("iteration", 0) <= self.iteration]
+        tmp = path.with_suffix(".jsonl.tmp")
+        tmp.write_text("".join(line + "\n" for line in kept))
+        tmp.replace(path)
 
     def close(self) -> None:
         self.pool.close()
