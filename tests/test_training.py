@@ -21,8 +21,14 @@ from models.terrain.factory import FlatConfig
 from systems.networks import make_networks
 from systems.reward import RewardSystem
 from systems.reward_terms import REWARD_TERMS, RewardWeights
-from training.config import (TrainConfig, config_from_dict, config_to_dict, dump_config, load_config, named_config,
-                             validate)
+from training.config import (
+    config_from_dict,
+    config_to_dict,
+    dump_config,
+    load_config,
+    named_config,
+    validate,
+)
 from training.runner import Runner, latest_checkpoint
 from training.worker import RolloutRequest, RolloutWorker, WorkerSpec
 

@@ -62,7 +62,7 @@ class EnvSlot:
         self.networks = networks
         self.variant = variant
         self.dt = env_config.simulation.control_period
-        self.max_episode_steps = int(round(env_config.episode_length_s / self.dt))
+        self.max_episode_steps = round(env_config.episode_length_s / self.dt)
         self.world: World | None = None
         self.loop = None
         self.simulator = None

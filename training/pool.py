@@ -27,7 +27,7 @@ def _worker_main(connection, spec: WorkerSpec) -> None:
     os.environ["OPENBLAS_NUM_THREADS"] = os.environ["OMP_NUM_THREADS"] = "1"
     try:
         worker = RolloutWorker(spec)
-    except Exception:
+    except Exception:  # noqa: BLE001 - any failure to build is reported to the pool, which replaces us
         connection.send(("error", traceback.format_exc()))
         return
     connection.send(("ready", os.getpid()))
@@ -40,7 +40,7 @@ def _worker_main(connection, spec: WorkerSpec) -> None:
             return
         try:
             connection.send(("ok", worker.collect(request)))
-        except Exception:
+        except Exception:  # noqa: BLE001 - whatever a simulation raises, the pool replaces this worker
             # A worker that raised may hold broken simulations: report, then exit to be replaced.
             connection.send(("error", traceback.format_exc()))
             return

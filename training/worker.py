@@ -23,7 +23,6 @@ from dataclasses import dataclass, field
 import numpy as np
 import torch
 
-from models.reference_robots import reference_robot
 from models.terrain.factory import KIND_PROBABILITIES, terrain_from_config
 from systems.networks import NetworkConfig, make_networks
 from systems.reward_terms import REWARD_TERMS

@@ -9,9 +9,9 @@ import math
 import os
 from pathlib import Path
 
+from diagrams.commands.output import to_plain
 from training.evaluation.plots import RMSE_COLUMNS, RMSE_HEADERS, plot_rows
 from training.evaluation.protocols import GROUP_KEYS
-from diagrams.commands.output import to_plain
 
 SCHEMA_VERSION = 1
 ROW_COLUMNS = ("segments", "successes", "sr", "sr_low", "sr_high", "falls", "tracking_failures",
