@@ -26,24 +26,25 @@ def _worker_main(connection, spec: WorkerSpec) -> None:
     # One core per worker: BLAS threads would fight over the cores the other workers use.
     os.environ["OPENBLAS_NUM_THREADS"] = os.environ["OMP_NUM_THREADS"] = "1"
     try:
-        worker = RolloutWorker(spec)
-    except Exception:  # noqa: BLE001 - any failure to build is reported to the pool, which replaces us
-        connection.send(("error", traceback.format_exc()))
-        return
-    connection.send(("ready", os.getpid()))
-    while True:
         try:
-            request = connection.recv()
-        except EOFError:
-            return
-        if request is None:
-            return
-        try:
-            connection.send(("ok", worker.collect(request)))
-        except Exception:  # noqa: BLE001 - whatever a simulation raises, the pool replaces this worker
-            # A worker that raised may hold broken simulations: report, then exit to be replaced.
+            worker = RolloutWorker(spec)
+        except Exception:  # noqa: BLE001 - any failure to build is reported to the pool, which replaces us
             connection.send(("error", traceback.format_exc()))
             return
+        connection.send(("ready", os.getpid()))
+        while True:
+            request = connection.recv()
+            if request is None:
+                return
+            try:
+                result = ("ok", worker.collect(request))
+            except Exception:  # noqa: BLE001 - whatever a simulation raises, the pool replaces this worker
+                # A worker that raised may hold broken simulations: report, then exit to be replaced.
+                connection.send(("error", traceback.format_exc()))
+                return
+            connection.send(result)
+    except (EOFError, BrokenPipeError, ConnectionResetError):
+        return  # the trainer is gone (finished, interrupted or killed): nothing left to answer
 
 
 class _Base:
