@@ -24,7 +24,7 @@ import numpy as np
 
 from training.evaluation.criterion import SuccessCriterion
 from training.evaluation.metrics import summarize
-from training.evaluation.segment import SegmentRecipe
+from training.evaluation.segment import SegmentRecipe, SegmentSettings
 
 PROTOCOLS = ("success", "sweep", "stairs", "tracking")
 SWEEP_PARAMETERS = ("mass", "push", "friction")
@@ -48,27 +48,14 @@ def _values(name, values, lo, hi):
 
 
 @dataclass(kw_only=True)
-class ProtocolConfig:
-    """What every protocol shares: segments, commands, sensing, the success criterion, seeds."""
+class ProtocolConfig(SegmentSettings):
+    """What every protocol shares: segments and seeds, plus the SegmentSettings (commands, sensing,
+    the success criterion, physics) every segment recipe inherits."""
 
     segments: int = 100
     """Segments per condition (robot x parameter value), >= 1."""
     segment_seconds: float = 20.0
     """Duration of one segment, s (> 0)."""
-    range_fraction: float = 1.0
-    """Fraction of the training command ranges, in (0, 1]."""
-    zero_fraction: float = 0.1
-    """Probability of a zero command at each resampling, in [0, 1]."""
-    resample_period: float = 4.0
-    """Seconds between commands (> 0)."""
-    heightmap_noise: list = field(default_factory=lambda: [0.02, 0.1])
-    """Range [lo, hi] of the per-segment scan noise scale, m (the training range U(0.02, 0.1))."""
-    criterion: SuccessCriterion = field(default_factory=SuccessCriterion)
-    """The success criterion (training/evaluation/criterion.py)."""
-    check_period: float = 0.02
-    """Seconds between monitor checks and tracking samples (> 0)."""
-    time_step: float = 0.005
-    """Physics step, s."""
     seed: int = 0
     """Base seed: segment j uses a seed derived from (seed, j)."""
 
@@ -216,10 +203,8 @@ def build_recipes(protocol: str, config: ProtocolConfig, checkpoint: str, robots
     if not isinstance(config, CONFIG_TYPES.get(protocol, type(None))):
         raise ValueError(f"config: {protocol} needs a {CONFIG_TYPES[protocol].__name__}, got {type(config).__name__}")
     robots = _check_robots(robots)
-    common = dict(checkpoint=str(checkpoint), seconds=config.segment_seconds, range_fraction=config.range_fraction,
-                  zero_fraction=config.zero_fraction, resample_period=config.resample_period,
-                  heightmap_noise=list(config.heightmap_noise), criterion=config.criterion,
-                  check_period=config.check_period, time_step=config.time_step)
+    common = dict(checkpoint=str(checkpoint), seconds=config.segment_seconds, **config.shared_settings())
+    common["heightmap_noise"] = list(config.heightmap_noise)
     recipes = []
 
     def add(robot, labels, **kwargs):

@@ -33,7 +33,31 @@ ERROR_NAMES = ("v_x", "v_y", "v_yaw", "e_x", "e_y", "e_z")
 
 
 @dataclass(kw_only=True)
-class SegmentRecipe:
+class SegmentSettings:
+    """What every segment of a protocol shares: commands, sensing, the success criterion, physics."""
+
+    range_fraction: float = 1.0
+    """Fraction of the training command ranges, in (0, 1]."""
+    zero_fraction: float = 0.1
+    """Probability of a zero command, in [0, 1]."""
+    resample_period: float = 4.0
+    """Seconds between commands."""
+    heightmap_noise: list = field(default_factory=lambda: [0.02, 0.1])
+    """Range [lo, hi] of the per-segment scan noise scale, m."""
+    criterion: SuccessCriterion = field(default_factory=SuccessCriterion)
+    """The success criterion."""
+    check_period: float = 0.02
+    """Seconds between monitor checks (and tracking samples)."""
+    time_step: float = 0.005
+    """Physics step, s."""
+
+    def shared_settings(self) -> dict:
+        """These fields, as keyword arguments for a SegmentRecipe."""
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(SegmentSettings)}
+
+
+@dataclass(kw_only=True)
+class SegmentRecipe(SegmentSettings):
     """Everything a worker needs to run one segment (plain, picklable data)."""
 
     checkpoint: str
@@ -60,20 +84,6 @@ class SegmentRecipe:
     """Seconds between pushes."""
     push_offset: float = 2.0
     """Time of the first push, s (mid command interval by default)."""
-    range_fraction: float = 1.0
-    """Fraction of the training command ranges, in (0, 1]."""
-    zero_fraction: float = 0.1
-    """Probability of a zero command, in [0, 1]."""
-    resample_period: float = 4.0
-    """Seconds between commands."""
-    heightmap_noise: list = field(default_factory=lambda: [0.02, 0.1])
-    """Range [lo, hi] of the per-segment scan noise scale, m."""
-    criterion: SuccessCriterion = field(default_factory=SuccessCriterion)
-    """The success criterion."""
-    check_period: float = 0.02
-    """Seconds between monitor checks (and tracking samples)."""
-    time_step: float = 0.005
-    """Physics step, s."""
     labels: dict = field(default_factory=dict)
     """Protocol labels (robot, condition, value, ...) copied to the result."""
 
