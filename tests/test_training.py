@@ -245,3 +245,16 @@ def test_a_worker_that_raises_is_replaced_until_the_restart_budget_runs_out():
         with pytest.raises(WorkerFailed, match="max_worker_restarts"):
             pool.collect([bad])
         assert pool.restarts == 2 and len(events) == 2 and pool.specs[0].generation == 2
+
+
+@pytest.mark.parametrize("variant, actor_size, critic_size", [("ppal", 185, 221), ("moral_blind", 77, 113)])
+def test_worker_rollouts_of_the_other_variants(variant, actor_size, critic_size):
+    config = _tiny_config()
+    config = dataclasses.replace(config, env=dataclasses.replace(config.env, variant=variant))
+    result = RolloutWorker(WorkerSpec(config_to_dict(config), 0, 1, seed=0)).collect(_request(config, steps=8))
+    assert result.actor.shape == (8, 1, actor_size) and result.critic.shape == (8, 1, critic_size)
+    if variant == "ppal":
+        # The actor saw the noisy scan: heights of a flat floor below a standing base are near the base height.
+        from systems.policy import actor_observation_layout
+        scan = result.actor[-1, 0, actor_observation_layout("ppal")["heightmap_noisy"]]
+        assert 0.1 < float(np.median(scan)) < 0.5
