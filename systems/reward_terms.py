@@ -33,6 +33,14 @@ Conventions (all documented choices):
   (rewarded at touchdown, legged_gym style, so each swing is counted once);
   zero command: ``-sum_i swing_time_i`` (every step a foot is in the air is
   penalised).
+- **Only positive rewards** (``RewardWeights.only_positive_rewards``, default
+  True, legged_gym's option of the same name): the per-step sum of the 13
+  terms is clipped at zero before the termination penalty is added. With the
+  paper's weights a young policy's per-step penalties (slip, base motion, air
+  time, ...) outweigh its tracking rewards, so every step alive costs
+  about -0.002 and the -0.2 penalty is repaid after ~100 steps: dying early
+  would pay. Clipped, staying alive is never worse than falling. The logged
+  per-term rewards are unclipped.
 """
 
 
@@ -92,13 +100,16 @@ class RewardWeights:
     contact); never scaled by dt."""
     scale_by_dt: bool = True
     """Multiply every per-step term by the control period dt (legged_gym / rsl_rl convention)."""
+    only_positive_rewards: bool = True
+    """Clip the per-step sum of the 13 terms at 0 before adding the termination penalty (legged_gym);
+    see the module docstring for why."""
 
     def __post_init__(self):
         for f in dataclasses.fields(self):
             v = getattr(self, f.name)
-            if f.name == "scale_by_dt":
+            if f.name in ("scale_by_dt", "only_positive_rewards"):
                 if not isinstance(v, (bool, np.bool_)):
-                    raise ValueError(f"scale_by_dt: must be a bool, got {v!r}")
+                    raise ValueError(f"{f.name}: must be a bool, got {v!r}")
                 continue
             # bool is an int subclass; a True weight is a typo, not a coefficient.
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
@@ -286,7 +297,8 @@ def compute_rewards(inputs: RewardInputs, weights: RewardWeights | None = None) 
 
 def total_reward(terms: dict[str, np.ndarray], terminated: np.ndarray, weights: RewardWeights | None = None
                  ) -> np.ndarray:
-    """(N,) sum of the terms plus the (unscaled) termination penalty where `terminated`."""
+    """(N,) sum of the terms (clipped at 0 with ``only_positive_rewards``) plus the (unscaled)
+    termination penalty where `terminated`."""
     w = RewardWeights() if weights is None else weights
     missing = [t for t in REWARD_TERMS if t not in terms]
     if missing:
@@ -295,4 +307,6 @@ def total_reward(terms: dict[str, np.ndarray], terminated: np.ndarray, weights: 
     terminated = np.asarray(terminated, dtype=bool)
     if terminated.shape != total.shape:
         raise ValueError(f"terminated: expected shape {total.shape}, got {terminated.shape}")
+    if w.only_positive_rewards:
+        total = np.maximum(total, 0.0)
     return total + w.termination * terminated

@@ -183,3 +183,13 @@ def test_weights_round_trip_through_drake_yaml():
     w = RewardWeights(height=-10.0, scale_by_dt=False)
     assert yaml_load_typed(schema=RewardWeights, data=yaml_dump_typed(w)) == w
     assert yaml_load_typed(schema=RewardWeights, data="air_time: 2.0\n") == RewardWeights(air_time=2.0)
+
+
+def test_only_positive_rewards_clips_the_per_step_sum_not_the_penalty():
+    terms = {t: np.array([-0.01, 0.002]) for t in REWARD_TERMS}  # sums: -0.13 and +0.026
+    clipped = total_reward(terms, np.array([True, False]))
+    np.testing.assert_allclose(clipped, [0.0 - 0.2, 13 * 0.002], rtol=1e-12)
+    raw = total_reward(terms, np.array([True, False]), RewardWeights(only_positive_rewards=False))
+    np.testing.assert_allclose(raw, [13 * -0.01 - 0.2, 13 * 0.002], rtol=1e-12)
+    with pytest.raises(ValueError, match="only_positive_rewards"):
+        RewardWeights(only_positive_rewards=1)

@@ -153,9 +153,9 @@ def test_worker_rollout_shapes_time_outs_and_reproducibility():
     if len(a.timeout_index):
         t, k = a.timeout_index[0]
         assert a.timeouts[t, k]
-    # The reward is the weighted terms plus the termination penalty.
     terminated = a.dones & ~a.timeouts
-    assert np.allclose(a.rewards, a.reward_terms.sum(axis=2) - 0.2 * terminated, atol=1e-6)
+    # The reward is the weighted terms, clipped at 0 (only_positive_rewards), plus the termination penalty.
+    assert np.allclose(a.rewards, np.maximum(a.reward_terms.sum(axis=2), 0) - 0.2 * terminated, atol=1e-6)
     assert np.all(a.robot_ids == 0) and np.all(a.terrain_ids == 5)
     # Same recipe, same streams: identical rollouts.
     for name in ("actor", "critic", "actions", "rewards", "dones"):

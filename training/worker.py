@@ -25,7 +25,7 @@ import torch
 
 from models.terrain.factory import KIND_PROBABILITIES, terrain_from_config
 from systems.networks import NetworkConfig, make_networks
-from systems.reward_terms import REWARD_TERMS
+from systems.reward_terms import REWARD_TERMS, total_reward
 from training.config import config_from_dict
 from training.curriculum import tracking_indicators
 from training.env import EnvSlot, World
@@ -161,7 +161,8 @@ class RolloutWorker:
                 step = slot.step()
                 terminated = step.terminated and not step.failed
                 # The paper's total: the 13 weighted terms plus the one-off penalty on early termination.
-                reward = 0.0 if step.failed else float(step.reward_terms.sum()) + weights.termination * terminated
+                reward = 0.0 if step.failed else float(total_reward(
+                    dict(zip(REWARD_TERMS, step.reward_terms[:, None])), np.array([terminated]), weights)[0])
                 out["actor"][t, k], out["critic"][t, k], out["history"][t, k] = step.actor_observation, critic, history
                 out["actions"][t, k], out["rewards"][t, k], out["reward_terms"][t, k] = \
                     step.action, reward, step.reward_terms
