@@ -258,3 +258,37 @@ def test_worker_rollouts_of_the_other_variants(variant, actor_size, critic_size)
         from systems.policy import actor_observation_layout
         scan = result.actor[-1, 0, actor_observation_layout("ppal")["heightmap_noisy"]]
         assert 0.1 < float(np.median(scan)) < 0.5
+
+
+def test_ray_backend_joins_an_existing_cluster(tmp_path):
+    """`--ray-address` joins a running Ray cluster (here a head started on this machine for the test).
+
+    'auto' finds the local head and its session token; Ray 2.60 enables token authentication, so an
+    explicit host:port also needs the cluster's token (RAY_AUTH_TOKEN_PATH) on the joining side."""
+    pytest.importorskip("ray")
+    import shutil
+    import socket
+    import subprocess
+
+    ray_cli = shutil.which("ray")
+    if ray_cli is None:
+        pytest.skip("the ray command line is not installed")
+    with socket.socket() as s:  # a free port for the head's GCS
+        s.bind(("", 0))
+        port = s.getsockname()[1]
+    env = {**os.environ, "RAY_USAGE_STATS_ENABLED": "0"}
+    started = subprocess.run([ray_cli, "start", "--head", "--num-cpus", "2", "--port", str(port),
+                              "--include-dashboard=false", "--disable-usage-stats"],
+                             capture_output=True, text=True, env=env, timeout=120)
+    if started.returncode != 0:
+        pytest.skip(f"could not start a Ray head here: {started.stderr.strip()[-300:]}")
+    try:
+        config = named_config("smoke")
+        runner_config = dataclasses.replace(config.runner, backend="ray", ray_address="auto",
+                                            iterations=1)
+        with Runner(dataclasses.replace(config, runner=runner_config), tmp_path / "run", log=lambda m: None) as r:
+            assert r.train()["iterations"] == 1
+            import ray
+            assert ray.get_runtime_context().gcs_address.endswith(f":{port}")  # the cluster we started
+    finally:
+        subprocess.run([ray_cli, "stop", "--force"], capture_output=True, env=env, timeout=120)
