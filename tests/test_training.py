@@ -186,6 +186,16 @@ def test_smoke_training_checkpoints_and_resumes(tmp_path, capsys):
             json.dumps(runner.robot_curriculum.state_dict(), default=lambda x: x.tolist()))
         assert runner.config == load_config(run_dir / "config.yaml")
 
+    # A new run can start from this run's networks (fresh optimiser and curricula).
+    init = dataclasses.replace(load_config(run_dir / "config.yaml"), runner=dataclasses.replace(
+        load_config(run_dir / "config.yaml").runner, init_checkpoint=str(run_dir / "checkpoints" / "model_000002.pt")))
+    with Runner(init, tmp_path / "second", log=lambda m: None) as runner:
+        from systems.checkpoint import load_checkpoint
+        stored, _, _ = load_checkpoint(run_dir / "checkpoints" / "model_000002.pt")
+        for name, value in stored.state_dict().items():
+            assert torch.equal(runner.networks.state_dict()[name], value), name
+        assert runner.iteration == 0 and load_config(tmp_path / "second" / "config.yaml") == init
+
     # A crash during iteration 2's checkpoint: its files never made it (an atomic write leaves at most a
     # temporary file), its metrics line did. The resume starts from iteration 1 and the record stays one run.
     (run_dir / "checkpoints" / "model_000002.pt").unlink()

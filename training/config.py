@@ -99,6 +99,10 @@ class RunnerConfig:
     """A worker that does not answer an iteration within this time is replaced."""
     max_worker_restarts: int = 20
     """Give up (raise) after this many worker replacements in one run."""
+    init_checkpoint: str = ""
+    """Start a new run from the networks (weights, normalisers, action std) of this model checkpoint
+    (a model_N.pt or a shipped policy.pt) with a fresh optimiser and curricula; '' starts from
+    freshly initialised networks."""
     tensorboard: bool = True
     """Write TensorBoard scalars next to metrics.jsonl."""
     progress: bool = True

@@ -92,6 +92,8 @@ class Runner:
         if resume:
             self._restore()
         else:
+            if r.init_checkpoint:
+                self._initialise_from(r.init_checkpoint)
             save_config(config, self.run_dir / "config.yaml")
         sizes = {"actor": self.networks.actor.mlp.input_size, "critic": self.networks.critic.mlp.input_size,
                  "history": HISTORY_SIZE}
@@ -290,6 +292,14 @@ class Runner:
         self.iteration = int(state["iteration"])
         self._truncate_metrics()
         self.log(f"resumed {self.run_dir} at iteration {self.iteration}")
+
+    def _initialise_from(self, path) -> None:
+        if not Path(path).is_file():
+            raise ValueError(f"runner.init_checkpoint: no such file {path}")
+        networks, _, _ = load_checkpoint(path, self.config.env.variant)
+        self.networks.load_state_dict(networks.state_dict())
+        self.networks.train()
+        self.log(f"networks initialised from {path}")
 
     def _truncate_metrics(self) -> None:
         """Drop metrics of iterations after the checkpoint resumed from (a crash can leave some): the

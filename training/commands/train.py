@@ -35,6 +35,8 @@ def register(subparsers) -> None:
     p.add_argument("--robots", default=None, help="comma-separated reference robots (overrides env.robots)")
     p.add_argument("--terrains", default=None, help="comma-separated terrain kinds (overrides env.terrain_kinds)")
     p.add_argument("--checkpoint-every", type=int, default=None, help="iterations between checkpoints")
+    p.add_argument("--init-checkpoint", default=None, metavar="MODEL",
+                   help="start from this model checkpoint's networks (fresh optimiser and curricula)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--no-tensorboard", action="store_true", help="no TensorBoard event files")
     add_json_flag(p)
@@ -46,10 +48,10 @@ def _resolve(args):
     from training.runner import resume_config
 
     if args.resume is not None:
-        forbidden = [name for name in ("envs", "steps", "seed", "variant", "robots", "terrains")
+        forbidden = [name for name in ("envs", "steps", "seed", "variant", "robots", "terrains", "init_checkpoint")
                      if getattr(args, name) is not None]
         if forbidden:
-            raise ValueError(f"--resume: the run keeps its config; cannot change --{', --'.join(forbidden)}")
+            raise ValueError(f"--resume: the run keeps its config; cannot change --{', --'.join(n.replace('_', '-') for n in forbidden)}")
         config = resume_config(args.resume)
     else:
         path = Path(args.config)
@@ -63,7 +65,8 @@ def _resolve(args):
         env = dataclasses.replace(env, terrain_kinds=[k.strip() for k in args.terrains.split(",") if k.strip()])
     overrides = {"iterations": args.iterations, "num_envs": args.envs, "steps_per_env": args.steps,
                  "workers": args.workers, "backend": args.backend, "ray_address": args.ray_address,
-                 "seed": args.seed, "checkpoint_every": args.checkpoint_every}
+                 "seed": args.seed, "checkpoint_every": args.checkpoint_every,
+                 "init_checkpoint": None if args.init_checkpoint is None else str(args.init_checkpoint)}
     runner = dataclasses.replace(runner, **{k: v for k, v in overrides.items() if v is not None})
     if args.no_progress or args.json:
         runner = dataclasses.replace(runner, progress=False)
