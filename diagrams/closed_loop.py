@@ -4,8 +4,9 @@
 to the controller Diagram (diagrams/controller.py) through the proprioception
 adapter, adds the velocity command source, the heightmap sensor (H and Hn) and
 the privileged (critic) observation. Exported outputs: ``robot_state``,
-``body_poses``, ``body_spatial_velocities``, ``net_actuation`` (12, the torques the
-actuators applied), ``velocity_command``, ``joint_position_command``, ``action``,
+``body_poses``, ``body_spatial_velocities``, ``joint_torques`` (12: the torques applied
+over the step that just ended - the torque controller's output, or with the plant PD the
+PD law at the current state, which is what the plant's implicit PD applied), ``velocity_command``, ``joint_position_command``, ``action``,
 ``actor_observation``, ``critic_observation``, ``velocity_estimate``,
 ``morphology_estimate``, ``observation_history``, ``heightmap``,
 ``heightmap_noisy``, ``contact_results``.
@@ -87,24 +88,18 @@ def make_closed_loop(morphology, networks, variant_name: str, terrain=None, conf
     builder.Connect(commands.get_output_port(), controller.GetInputPort("velocity_command"))
     if v.actor_heightmap:
         builder.Connect(sensor.GetOutputPort("heightmap_noisy"), controller.GetInputPort("heightmap_noisy"))
+    q_des = controller.GetOutputPort("joint_position_command")
     if joint_controller == "plant_pd":
-        builder.Connect(controller.GetOutputPort("joint_position_command"),
-                        sim.diagram.GetInputPort("joint_position_command"))
+        builder.Connect(q_des, sim.diagram.GetInputPort("joint_position_command"))
+        # Not in the loop: the PD law at the current state, which is the torque the plant's implicit
+        # PD applied over the step that just ended (tests/test_joint_pd.py). Evaluated only when read.
+        torque = builder.AddNamedSystem("joint_torque_monitor", JointPdController(morphology))
     else:
         torque = builder.AddNamedSystem(
             "joint_torque_controller", _torque_controller(joint_controller, morphology, config,
                                                           actuator_net_probability, seed))
-        q_rows, qd_rows = np.zeros((12, 37)), np.zeros((12, 37))
-        q_rows[:, 7:19], qd_rows[:, 25:37] = np.eye(12), np.eye(12)
-        select_q = builder.AddNamedSystem("select_joint_positions", MatrixGain(q_rows))
-        select_qd = builder.AddNamedSystem("select_joint_velocities", MatrixGain(qd_rows))
-        builder.Connect(state, select_q.get_input_port())
-        builder.Connect(state, select_qd.get_input_port())
-        builder.Connect(select_q.get_output_port(), torque.GetInputPort("joint_positions"))
-        builder.Connect(select_qd.get_output_port(), torque.GetInputPort("joint_velocities"))
-        builder.Connect(controller.GetOutputPort("joint_position_command"),
-                        torque.GetInputPort("joint_position_command"))
         builder.Connect(torque.GetOutputPort("joint_torques"), sim.diagram.GetInputPort("joint_torques"))
+    _connect_joint_inputs(builder, torque, state, q_des)
     builder.Connect(state, critic.GetInputPort("robot_state"))
     builder.Connect(controller.GetOutputPort("observation"), critic.GetInputPort("observation"))
     builder.Connect(sim.diagram.GetOutputPort("body_poses"), critic.GetInputPort("body_poses"))
@@ -113,8 +108,9 @@ def make_closed_loop(morphology, networks, variant_name: str, terrain=None, conf
         builder.Connect(sensor.GetOutputPort("heightmap"), critic.GetInputPort("heightmap"))
 
     builder.ExportOutput(state, "robot_state")
-    for name in ("contact_results", "body_poses", "body_spatial_velocities", "net_actuation"):
+    for name in ("contact_results", "body_poses", "body_spatial_velocities"):
         builder.ExportOutput(sim.diagram.GetOutputPort(name), name)
+    builder.ExportOutput(torque.GetOutputPort("joint_torques"), "joint_torques")
     builder.ExportOutput(commands.get_output_port(), "velocity_command")
     for name in ("joint_position_command", "action", "actor_observation", "velocity_estimate",
                  "morphology_estimate", "observation_history"):
@@ -128,6 +124,19 @@ def make_closed_loop(morphology, networks, variant_name: str, terrain=None, conf
 
 
 JOINT_CONTROLLERS = ("plant_pd", "pd", "actuator_net")
+
+
+def _connect_joint_inputs(builder, torque_system, state_port, q_des_port) -> None:
+    """Feed a joint torque system q and q-dot selected from the robot state (37), and q_des."""
+    q_rows, qd_rows = np.zeros((12, 37)), np.zeros((12, 37))
+    q_rows[:, 7:19], qd_rows[:, 25:37] = np.eye(12), np.eye(12)
+    select_q = builder.AddNamedSystem("select_joint_positions", MatrixGain(q_rows))
+    select_qd = builder.AddNamedSystem("select_joint_velocities", MatrixGain(qd_rows))
+    builder.Connect(state_port, select_q.get_input_port())
+    builder.Connect(state_port, select_qd.get_input_port())
+    builder.Connect(select_q.get_output_port(), torque_system.GetInputPort("joint_positions"))
+    builder.Connect(select_qd.get_output_port(), torque_system.GetInputPort("joint_velocities"))
+    builder.Connect(q_des_port, torque_system.GetInputPort("joint_position_command"))
 
 
 def _torque_controller(kind: str, morphology, config: SimulationConfig, probability: float, seed: int):

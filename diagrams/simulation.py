@@ -13,8 +13,6 @@ Exported ports (stable names; the controller and hardware Diagrams use the same)
 - output ``query_object``: SceneGraph's QueryObject.
 - output ``body_poses``: poses of all plant bodies.
 - output ``body_spatial_velocities``: spatial velocities (in world) of all plant bodies.
-- output ``net_actuation`` (12): the joint torques the actuators applied (plant PD clipped
-  to the effort limits, plus any feed-forward or commanded torque).
 
 The plant is discrete (SAP family solver, default approximation "lagged": point-contact
 feet sink about 0.1 mm instead of 5-7 mm with "sap"; DESIGN.md).
@@ -51,6 +49,13 @@ class SimulationConfig:
     """SAP-family approximation: lagged, similar or sap (TAMSI is deprecated in Drake)."""
     spawn_clearance: float = 0.002
     """Gap between the lowest foot and the ground at spawn, m."""
+    use_sampled_output_ports: bool = False
+    """Drake's MultibodyPlant.SetUseSampledOutputPorts. False (ours; Drake's default is True): the plant
+    steps in a discrete update, simultaneous with the controller's periodic updates, so a controller
+    tick at t reads the plant state x(t) - the state a caller reads between steps. With sampled ports
+    the plant steps in an unrestricted update, which Drake runs *before* the discrete updates of the
+    same instant: the controller ticking at t then reads x(t + time_step), and observations read
+    between steps disagree with what the controller saw (measured: every tick)."""
     pd_in_plant: bool = True
     """Run the joint PD inside the plant at the physics rate (the fast default). False: the plant is
     torque controlled through the ``joint_torques`` input (for the JointPdController or
@@ -113,6 +118,7 @@ def _plant_config(config: SimulationConfig) -> MultibodyPlantConfig:
         time_step=config.time_step,
         contact_model=config.contact_model,
         discrete_contact_approximation=config.discrete_contact_approximation,
+        use_sampled_output_ports=config.use_sampled_output_ports,
     )
 
 
@@ -146,8 +152,6 @@ def make_simulation_diagram(
     builder.ExportOutput(scene_graph.get_query_output_port(), "query_object")
     builder.ExportOutput(plant.get_body_poses_output_port(), "body_poses")
     builder.ExportOutput(plant.get_body_spatial_velocities_output_port(), "body_spatial_velocities")
-    # What the actuators applied (PD, clipped to the effort limits, plus feed-forward): the torque reward's tau.
-    builder.ExportOutput(plant.get_net_actuation_output_port(instance), "net_actuation")
 
     visualizer = None
     if meshcat is not None:

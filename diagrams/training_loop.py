@@ -18,7 +18,7 @@ from systems.reward import RewardSystem
 from systems.reward_terms import RewardWeights
 
 CLOSED_LOOP_OUTPUTS = (
-    "robot_state", "contact_results", "body_poses", "body_spatial_velocities", "net_actuation", "velocity_command",
+    "robot_state", "contact_results", "body_poses", "body_spatial_velocities", "joint_torques", "velocity_command",
     "joint_position_command", "action", "actor_observation", "velocity_estimate", "morphology_estimate",
     "observation_history", "critic_observation", "heightmap", "heightmap_noisy")
 
@@ -61,7 +61,7 @@ def make_training_loop(morphology, networks, variant_name: str, terrain=None, co
     control_period = loop.sim.config.control_period
     reward = builder.AddNamedSystem(
         "reward", RewardSystem(morphology, loop.sim.terrain, loop.sim.indices, reward_weights, control_period))
-    for name in ("robot_state", "velocity_command", "joint_position_command", "net_actuation", "body_poses",
+    for name in ("robot_state", "velocity_command", "joint_position_command", "joint_torques", "body_poses",
                  "body_spatial_velocities", "contact_results"):
         builder.Connect(loop.diagram.GetOutputPort(name), reward.GetInputPort(name))
     for name in CLOSED_LOOP_OUTPUTS:

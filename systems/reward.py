@@ -44,7 +44,7 @@ class RewardSystem(LeafSystem):
         - robot_state
         - velocity_command
         - joint_position_command
-        - net_actuation
+        - joint_torques
         - body_poses
         - body_spatial_velocities
         - contact_results
@@ -56,7 +56,7 @@ class RewardSystem(LeafSystem):
     - ``robot_state`` (37): plant state of the robot (see diagrams/simulation.py).
     - ``velocity_command`` (3): v_x, v_y, omega_z desired.
     - ``joint_position_command`` (12): q_des held over the step.
-    - ``net_actuation`` (12): torques the actuators applied.
+    - ``joint_torques`` (12): torques applied over the step that just ended.
     - ``body_poses`` / ``body_spatial_velocities``: the plant's, for foot positions and slip.
     - ``contact_results``: the plant's ContactResults.
     - ``reward_terms`` (13): weighted (and dt-scaled) terms in ``REWARD_TERMS`` order.
@@ -80,7 +80,7 @@ class RewardSystem(LeafSystem):
         self._state_port = self.DeclareVectorInputPort("robot_state", ROBOT_STATE_SIZE)
         self._command_port = self.DeclareVectorInputPort("velocity_command", 3)
         self._q_des_port = self.DeclareVectorInputPort("joint_position_command", NUM_JOINTS)
-        self._torque_port = self.DeclareVectorInputPort("net_actuation", NUM_JOINTS)
+        self._torque_port = self.DeclareVectorInputPort("joint_torques", NUM_JOINTS)
         self._poses_port = self.DeclareAbstractInputPort("body_poses", AbstractValue.Make([RigidTransform()]))
         self._velocities_port = self.DeclareAbstractInputPort(
             "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))

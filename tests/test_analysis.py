@@ -204,7 +204,8 @@ def test_cli_analyse(tmp_path, capsys):
     assert result["variant"] == "moral_blind" and result["linearisation"]["method"] == "finite_difference"
     assert result["sensitivity"]["rms_action_per_cm"] == 0.0
     stored = json.loads((out / "analysis.json").read_text())
-    assert stored["linearisation"]["state_dimension"] == 270 and len(stored["properties"]) == 13
+    # 16 systems: the closed loop, its 15 subsystems (with the stateless joint-torque monitor and its selectors).
+    assert stored["linearisation"]["state_dimension"] == 270 and len(stored["properties"]) == 16
     report = (out / "report.md").read_text()
     assert "## Closed loop linearised at the standing equilibrium" in report and "eigenvalues.png" in report
     assert (out / "properties.md").exists() and (out / "eigenvalues.png").exists()

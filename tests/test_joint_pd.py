@@ -10,7 +10,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, MatrixGain
 
 from diagrams.plant_setup import add_morphology, nominal_positions
-from diagrams.simulation import make_simulation_diagram
+from diagrams.simulation import SimulationConfig, make_simulation_diagram
 from models.morphology import NUM_JOINTS
 from models.reference_robots import reference_robot
 from models.sdf import morphology_to_sdf
@@ -91,8 +91,10 @@ def test_pd_equals_continuous_plant_pd_on_the_same_state(offset):
 @pytest.mark.parametrize("offset", [SMALL, LARGE], ids=["linear", "clipped"])
 def test_pd_equals_simulation_diagram_pd_after_a_step(offset):
     # The discrete (SAP) plant of the simulation Diagram applies its PD implicitly: the torque
-    # of a step is the PD law at the state at the END of that step.
-    sim = make_simulation_diagram(A1)
+    # of a step is the PD law at the state at the END of that step. Sampled output ports report the
+    # actuation of the step just taken (unsampled ones would solve the next step); this equality is
+    # why the closed loop's "joint_torques" with the plant PD is the PD law at the current state.
+    sim = make_simulation_diagram(A1, SimulationConfig(use_sampled_output_ports=True))
     context = sim.diagram.CreateDefaultContext()
     sim.set_spawn_state(context)
     plant_context = sim.plant.GetMyMutableContextFromRoot(context)

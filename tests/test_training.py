@@ -11,7 +11,7 @@ import pytest
 import torch
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource
+from pydrake.systems.primitives import ConstantVectorSource, MatrixGain
 
 from diagrams.cli import main
 from diagrams.simulation import make_simulation_diagram
@@ -19,6 +19,7 @@ from diagrams.standing import standing_joint_targets
 from models.reference_robots import reference_robot
 from models.terrain.factory import FlatConfig
 from systems.networks import make_networks
+from systems.joint_pd_controller import JointPdController
 from systems.reward import RewardSystem
 from systems.reward_terms import REWARD_TERMS, RewardWeights
 from training.config import (
@@ -82,8 +83,17 @@ def _standing_reward_diagram(morphology, q_des, base_quat=None):
     builder.Connect(q_source.get_output_port(), sim.diagram.GetInputPort("joint_position_command"))
     builder.Connect(q_source.get_output_port(), reward.GetInputPort("joint_position_command"))
     builder.Connect(command.get_output_port(), reward.GetInputPort("velocity_command"))
-    for name in ("robot_state", "net_actuation", "body_poses", "body_spatial_velocities", "contact_results"):
+    for name in ("robot_state", "body_poses", "body_spatial_velocities", "contact_results"):
         builder.Connect(sim.diagram.GetOutputPort(name), reward.GetInputPort(name))
+    torque = builder.AddSystem(JointPdController(morphology))  # the plant PD's torque (see closed_loop.py)
+    q_rows, qd_rows = np.zeros((12, 37)), np.zeros((12, 37))
+    q_rows[:, 7:19], qd_rows[:, 25:37] = np.eye(12), np.eye(12)
+    for rows, port in ((q_rows, "joint_positions"), (qd_rows, "joint_velocities")):
+        select = builder.AddSystem(MatrixGain(rows))
+        builder.Connect(sim.diagram.GetOutputPort("robot_state"), select.get_input_port())
+        builder.Connect(select.get_output_port(), torque.GetInputPort(port))
+    builder.Connect(q_source.get_output_port(), torque.GetInputPort("joint_position_command"))
+    builder.Connect(torque.GetOutputPort("joint_torques"), reward.GetInputPort("joint_torques"))
     diagram = builder.Build()
     simulator = Simulator(diagram)
     context = simulator.get_mutable_context()
@@ -110,8 +120,10 @@ def test_reward_system_scores_a_standing_robot_under_a_zero_command():
     assert terms["action_smoothness"] == 0.0 and terms["action_smoothness_2"] == 0.0
     assert terms["air_time"] == 0.0
     # Holding the standing targets costs torque (gravity), the penalty is tau^2 weighted.
-    tau = diagram.GetSubsystemByName(diagram.GetSystems()[0].get_name()).GetOutputPort("net_actuation").Eval(
+    x = diagram.GetSystems()[0].GetOutputPort("robot_state").Eval(
         diagram.GetSystems()[0].GetMyContextFromRoot(simulator.get_context()))
+    tau = np.clip(np.asarray(m.kp) * (standing_joint_targets(m) - x[7:19]) - np.asarray(m.kd) * x[25:37],
+                  -np.asarray(m.torque_limit), np.asarray(m.torque_limit))
     assert terms["joint_torque"] == pytest.approx(-3.5e-5 * dt * float(tau @ tau), rel=1e-6)
     assert abs(terms["joint_acceleration"]) < 1e-6
     assert reward.GetOutputPort("termination").Eval(context)[0] == 0.0
@@ -302,3 +314,25 @@ def test_ray_backend_joins_an_existing_cluster(tmp_path):
             assert ray.get_runtime_context().gcs_address.endswith(f":{port}")  # the cluster we started
     finally:
         subprocess.run([ray_cli, "stop", "--force"], capture_output=True, env=env, timeout=120)
+
+
+def test_stored_observations_are_what_the_controller_saw():
+    """The learner recomputes v* and o_m* from the stored o^H: they must equal what the Policy executed.
+
+    Regression test: with Drake's sampled plant output ports the plant steps in an unrestricted
+    update that runs before the controller's discrete update at the same instant, so the controller
+    saw x(t + time_step) while o^H read between steps held x(t) (SimulationConfig.use_sampled_output_ports).
+    """
+    from systems.policy import actor_observation_layout
+
+    config = _tiny_config()
+    config = dataclasses.replace(config, env=dataclasses.replace(config.env, episode_length_s=5.0))
+    request = _request(config, steps=60)
+    result = RolloutWorker(WorkerSpec(config_to_dict(config), 0, 2, seed=1)).collect(request)
+    networks = make_networks(config.env.variant, 0)
+    with torch.no_grad():
+        estimate = networks.estimate(torch.from_numpy(result.history).flatten(0, 1)).numpy()
+    layout = actor_observation_layout(config.env.variant)
+    actor = result.actor.reshape(-1, result.actor.shape[-1])
+    assert np.abs(actor[:, layout["velocity_estimate"]] - estimate[:, :3]).max() < 1e-4
+    assert np.abs(actor[:, layout["morphology_estimate"]] - estimate[:, 3:]).max() < 1e-4

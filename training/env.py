@@ -67,7 +67,7 @@ class EnvSlot:
         self.loop = None
         self.simulator = None
         self.seconds_since_build = 0.0
-        self.episode_steps = 0
+        self.episode_steps = 0  # control steps since the reset; the Simulator advances on the exact grid k * dt
         self.builds = 0
         self.failures = 0
         self._ports = {}
@@ -116,7 +116,9 @@ class EnvSlot:
         context = self.simulator.get_mutable_context()
         failed = False
         try:
-            self.simulator.AdvanceTo(context.get_time() + self.dt)
+            # k * dt, not time + dt: accumulated rounding would move the boundary off the controller's
+            # event grid, and a step would then process zero or two controller ticks.
+            self.simulator.AdvanceTo((self.episode_steps + 1) * self.dt)
             x = self._ports["robot_state"].Eval(context)
             failed = not np.all(np.isfinite(x))
         except RuntimeError:
