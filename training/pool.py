@@ -15,6 +15,7 @@ import time
 import traceback
 from dataclasses import replace
 
+from training.processes import WORKER_ENVIRONMENT, single_threaded_children
 from training.worker import RolloutRequest, RolloutResult, RolloutWorker, WorkerSpec
 
 
@@ -23,8 +24,7 @@ class WorkerFailed(RuntimeError):
 
 
 def _worker_main(connection, spec: WorkerSpec) -> None:
-    # One core per worker: BLAS threads would fight over the cores the other workers use.
-    os.environ["OPENBLAS_NUM_THREADS"] = os.environ["OMP_NUM_THREADS"] = "1"
+    # One BLAS thread per worker comes from the environment it was started in (training/processes.py).
     try:
         try:
             worker = RolloutWorker(spec)
@@ -79,7 +79,7 @@ class ProcessPool(_Base):
 
     def __init__(self, specs, timeout_s=900.0, max_restarts=20, log=print, start_method: str = "forkserver"):
         super().__init__(specs, timeout_s, max_restarts, log)
-        self._context = mp.get_context(start_method)
+        self._context = mp.get_context(start_method)  # see training/processes.py for the default
         self._processes: list = [None] * len(self.specs)
         self._connections: list = [None] * len(self.specs)
         for i in range(len(self.specs)):
@@ -93,7 +93,8 @@ class ProcessPool(_Base):
         parent, child = self._context.Pipe()
         process = self._context.Process(target=_worker_main, args=(child, self.specs[i]), daemon=True,
                                         name=f"ppal-rollout-{i}")
-        process.start()
+        with single_threaded_children():
+            process.start()
         child.close()
         self._processes[i], self._connections[i] = process, parent
 
@@ -179,7 +180,7 @@ class RayPool(_Base):
             raise ValueError("runner.backend 'ray' needs Ray: pip install -e '.[distributed]'") from error
         self._ray = ray
         if not ray.is_initialized():
-            env = {"env_vars": {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}}
+            env = {"env_vars": dict(WORKER_ENVIRONMENT)}
             if address:
                 ray.init(address=address, runtime_env=env, log_to_driver=False)
             else:

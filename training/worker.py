@@ -84,8 +84,7 @@ class _DropHalfSpaceNotice(logging.Filter):
 class RolloutWorker:
     def __init__(self, spec: WorkerSpec):
         logging.getLogger("drake").addFilter(_DropHalfSpaceNotice())
-        os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-        torch.set_num_threads(1)
+        torch.set_num_threads(1)  # BLAS threads: set in the environment the worker starts in (training/processes.py)
         self.spec = spec
         self.config = config_from_dict(spec.config)
         self.rng = np.random.default_rng([spec.seed, spec.index, spec.generation])

@@ -10,38 +10,15 @@ progress bar goes to stderr.
 
 from __future__ import annotations
 
-import contextlib
-import multiprocessing
-import os
-
 from tqdm import tqdm
 
-from training.evaluation.segment import SegmentRecipe, SegmentResult, _init_worker, run_segment, worker_environment
+from training.evaluation.segment import SegmentRecipe, SegmentResult, _init_worker, run_segment
+from training.processes import process_context, single_threaded_children
 
 
 def _run_indexed(item: tuple[int, SegmentRecipe]) -> SegmentResult:
     index, recipe = item
     return run_segment(recipe, index)
-
-
-@contextlib.contextmanager
-def _environment(values: dict):
-    """Set `values` in os.environ while the pool starts (the forkserver inherits them), then restore."""
-    saved = {k: os.environ.get(k) for k in values}
-    os.environ.update(values)
-    try:
-        yield
-    finally:
-        for k, v in saved.items():
-            if v is None:
-                os.environ.pop(k, None)
-            else:
-                os.environ[k] = v
-
-
-def _context():
-    methods = multiprocessing.get_all_start_methods()
-    return multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
 
 
 def run_recipes(recipes: list[SegmentRecipe], workers: int = 1, progress: bool = True,
@@ -58,8 +35,8 @@ def run_recipes(recipes: list[SegmentRecipe], workers: int = 1, progress: bool =
                 results[i] = run_segment(recipe, i)
                 bar.update()
         else:
-            with _environment(worker_environment()):
-                pool = _context().Pool(min(workers, len(recipes)), initializer=_init_worker)
+            with single_threaded_children():
+                pool = process_context().Pool(min(workers, len(recipes)), initializer=_init_worker)
             with pool:
                 for result in pool.imap_unordered(_run_indexed, list(enumerate(recipes)), chunksize=1):
                     results[result.index] = result

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -270,13 +269,8 @@ def run_segment(recipe: SegmentRecipe, index: int = 0) -> SegmentResult:
         intervals=intervals, commands=distinct)
 
 
-def worker_environment() -> dict:
-    """Environment for worker processes: one BLAS/OpenMP thread each (the pool gives the parallelism)."""
-    return {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
-
-
 def _init_worker() -> None:
-    os.environ.update(worker_environment())
+    # BLAS threads come from the inherited environment (training/processes.py); torch's can still be set.
     import torch
 
     torch.set_num_threads(1)
