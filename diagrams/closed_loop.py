@@ -99,7 +99,7 @@ def make_closed_loop(morphology, networks, variant_name: str, terrain=None, conf
             "joint_torque_controller", _torque_controller(joint_controller, morphology, config,
                                                           actuator_net_probability, seed))
         builder.Connect(torque.GetOutputPort("joint_torques"), sim.diagram.GetInputPort("joint_torques"))
-    _connect_joint_inputs(builder, torque, state, q_des)
+    connect_joint_torque_inputs(builder, torque, state, q_des)
     builder.Connect(state, critic.GetInputPort("robot_state"))
     builder.Connect(controller.GetOutputPort("observation"), critic.GetInputPort("observation"))
     builder.Connect(sim.diagram.GetOutputPort("body_poses"), critic.GetInputPort("body_poses"))
@@ -126,7 +126,7 @@ def make_closed_loop(morphology, networks, variant_name: str, terrain=None, conf
 JOINT_CONTROLLERS = ("plant_pd", "pd", "actuator_net")
 
 
-def _connect_joint_inputs(builder, torque_system, state_port, q_des_port) -> None:
+def connect_joint_torque_inputs(builder, torque_system, state_port, q_des_port) -> None:
     """Feed a joint torque system q and q-dot selected from the robot state (37), and q_des."""
     q_rows, qd_rows = np.zeros((12, 37)), np.zeros((12, 37))
     q_rows[:, 7:19], qd_rows[:, 25:37] = np.eye(12), np.eye(12)

@@ -11,15 +11,16 @@ import pytest
 import torch
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource, MatrixGain
+from pydrake.systems.primitives import ConstantVectorSource
 
 from diagrams.cli import main
+from diagrams.closed_loop import connect_joint_torque_inputs
 from diagrams.simulation import make_simulation_diagram
 from diagrams.standing import standing_joint_targets
 from models.reference_robots import reference_robot
 from models.terrain.factory import FlatConfig
-from systems.networks import make_networks
 from systems.joint_pd_controller import JointPdController
+from systems.networks import make_networks
 from systems.reward import RewardSystem
 from systems.reward_terms import REWARD_TERMS, RewardWeights
 from training.config import (
@@ -86,13 +87,7 @@ def _standing_reward_diagram(morphology, q_des, base_quat=None):
     for name in ("robot_state", "body_poses", "body_spatial_velocities", "contact_results"):
         builder.Connect(sim.diagram.GetOutputPort(name), reward.GetInputPort(name))
     torque = builder.AddSystem(JointPdController(morphology))  # the plant PD's torque (see closed_loop.py)
-    q_rows, qd_rows = np.zeros((12, 37)), np.zeros((12, 37))
-    q_rows[:, 7:19], qd_rows[:, 25:37] = np.eye(12), np.eye(12)
-    for rows, port in ((q_rows, "joint_positions"), (qd_rows, "joint_velocities")):
-        select = builder.AddSystem(MatrixGain(rows))
-        builder.Connect(sim.diagram.GetOutputPort("robot_state"), select.get_input_port())
-        builder.Connect(select.get_output_port(), torque.GetInputPort(port))
-    builder.Connect(q_source.get_output_port(), torque.GetInputPort("joint_position_command"))
+    connect_joint_torque_inputs(builder, torque, sim.diagram.GetOutputPort("robot_state"), q_source.get_output_port())
     builder.Connect(torque.GetOutputPort("joint_torques"), reward.GetInputPort("joint_torques"))
     diagram = builder.Build()
     simulator = Simulator(diagram)
