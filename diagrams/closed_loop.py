@@ -2,7 +2,7 @@
 
 ``make_closed_loop(...)`` wires the simulation Diagram (diagrams/simulation.py)
 to the controller Diagram (diagrams/controller.py) through the proprioception
-adapter, adds the velocity command source, the heightmap sensor (H and Hn) and
+adapter, adds the velocity command source (random, seeded; or a scripted schedule), the heightmap sensor (H and Hn) and
 the privileged (critic) observation. Exported outputs: ``robot_state``,
 ``body_poses``, ``body_spatial_velocities``, ``joint_torques`` (12: the torques applied
 over the step that just ended - the torque controller's output, or with the plant PD the
@@ -29,6 +29,7 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import MatrixGain
 
+from diagrams.command_schedule import make_schedule_source
 from diagrams.controller import make_controller
 from diagrams.simulation import SimulationConfig, SimulationDiagram, make_simulation_diagram
 from models.heightmap_grid import scan_grid_for
@@ -47,7 +48,7 @@ class ClosedLoop:
     diagram: object
     sim: SimulationDiagram
     controller: object
-    command_source: VelocityCommandSource
+    command_source: object  # VelocityCommandSource, or the TrajectorySource of a command schedule
     heightmap_sensor: HeightmapSensor
     variant_name: str
     joint_controller: str = "plant_pd"
@@ -55,14 +56,18 @@ class ClosedLoop:
     def set_initial_state(self, root_context, seed: int = 0) -> None:
         """Spawn the robot and seed this episode's command and scan streams."""
         self.sim.set_spawn_state(root_context)
-        self.command_source.SetSeed(self.command_source.GetMyMutableContextFromRoot(root_context), seed)
+        if isinstance(self.command_source, VelocityCommandSource):  # a schedule has nothing to seed
+            self.command_source.SetSeed(self.command_source.GetMyMutableContextFromRoot(root_context), seed)
         self.heightmap_sensor.SetEpisodeSeed(self.heightmap_sensor.GetMyMutableContextFromRoot(root_context), seed)
 
 
 def make_closed_loop(morphology, networks, variant_name: str, terrain=None, config: SimulationConfig | None = None,
                      command_ranges: CommandRanges | None = None, sensor_config: HeightmapSensorConfig | None = None,
                      stochastic: bool = False, seed: int = 0, meshcat=None, joint_controller: str = "plant_pd",
-                     actuator_net_probability: float = 1.0) -> ClosedLoop:
+                     actuator_net_probability: float = 1.0, command_schedule=None) -> ClosedLoop:
+    """The closed loop of the module docstring. Commands come from a seeded VelocityCommandSource
+    over `command_ranges`, or, given `command_schedule` (diagrams/command_schedule.py), follow that
+    script (then `command_ranges` must be None)."""
     v = get_variant(variant_name)
     if joint_controller not in JOINT_CONTROLLERS:
         raise ValueError(f"joint_controller: must be one of {JOINT_CONTROLLERS}, got {joint_controller!r}")
@@ -72,7 +77,12 @@ def make_closed_loop(morphology, networks, variant_name: str, terrain=None, conf
     builder = DiagramBuilder()
     builder.AddNamedSystem("simulation", sim.diagram)
     proprio = builder.AddNamedSystem("proprioception", RobotStateToProprioception())
-    commands = builder.AddNamedSystem("velocity_command_source", VelocityCommandSource(command_ranges, seed))
+    if command_schedule is None:
+        commands = builder.AddNamedSystem("velocity_command_source", VelocityCommandSource(command_ranges, seed))
+    else:
+        if command_ranges is not None:
+            raise ValueError("command_schedule: give either command_ranges or a command schedule, not both")
+        commands = builder.AddNamedSystem("velocity_command_schedule", make_schedule_source(command_schedule))
     sensor = builder.AddNamedSystem(
         "heightmap_sensor", HeightmapSensor(sim.terrain, scan_grid_for(morphology), sensor_config))
     controller = builder.AddNamedSystem(

@@ -115,14 +115,8 @@ def _fsync_directory(directory: Path) -> None:
 
 
 # --- loading ------------------------------------------------------------------------------------
-def load_checkpoint(path, expected_variant: str | None = None) -> tuple[ControllerNetworks, dict, dict]:
-    """(networks in eval mode, config, extra) from `path`; refuses a checkpoint that does not fit.
-
-    Refused, with a message naming what differs: a variant other than
-    `expected_variant`, layer sizes other than the variant implies, another
-    activation, or tensors whose names or shapes do not match the networks.
-    """
-    path = Path(path)
+def _read_payload(path: Path) -> dict:
+    """The checkpoint's dict, with its format, version and variant checked."""
     try:
         payload = torch.load(path, map_location="cpu", weights_only=True)
     except FileNotFoundError:
@@ -137,6 +131,24 @@ def load_checkpoint(path, expected_variant: str | None = None) -> tuple[Controll
     stored = payload.get("variant")
     if stored not in VARIANTS:
         raise CheckpointError(f"{path}: unknown variant {stored!r}; known variants: {', '.join(VARIANTS)}")
+    return payload
+
+
+def checkpoint_variant(path) -> str:
+    """The variant a checkpoint was trained as (format checked, networks not built)."""
+    return _read_payload(Path(path))["variant"]
+
+
+def load_checkpoint(path, expected_variant: str | None = None) -> tuple[ControllerNetworks, dict, dict]:
+    """(networks in eval mode, config, extra) from `path`; refuses a checkpoint that does not fit.
+
+    Refused, with a message naming what differs: a variant other than
+    `expected_variant`, layer sizes other than the variant implies, another
+    activation, or tensors whose names or shapes do not match the networks.
+    """
+    path = Path(path)
+    payload = _read_payload(path)
+    stored = payload["variant"]
     stored_sizes = payload.get("layer_sizes", {})
     if expected_variant is not None and expected_variant != stored:
         differences = describe_size_differences(stored_sizes, expected_layer_sizes(expected_variant))

@@ -34,6 +34,9 @@ ESTIMATOR_HIDDEN = (512, 256, 64)
 ACTOR_HIDDEN = (512, 256, 128)
 CRITIC_HIDDEN = (512, 256, 128)
 LEAKY_RELU_SLOPE = 0.01  # torch's default negative slope
+MIN_ACTION_STD = 0.01
+"""Floor of a learned action std: the raw parameter is free and PPO can push it to 0 or below, where
+the Gaussian is undefined (rsl_rl's ``init_noise_std`` parameter has the same failure)."""
 
 
 @dataclass(frozen=True)
@@ -175,9 +178,13 @@ class Actor(nn.Module):
         """The action mean (what evaluation and deployment execute)."""
         return self.mlp(observation)
 
+    def noise_std(self) -> torch.Tensor:
+        """(12,) the std actually used: the parameter, floored at MIN_ACTION_STD."""
+        return self.std.clamp(min=MIN_ACTION_STD)
+
     def distribution(self, observation: torch.Tensor) -> torch.distributions.Normal:
         mean = self.mlp(observation)
-        return torch.distributions.Normal(mean, self.std.expand_as(mean))
+        return torch.distributions.Normal(mean, self.noise_std().expand_as(mean))
 
 
 class Critic(nn.Module):
@@ -203,7 +210,7 @@ class ActorCritic(nn.Module):
         """A sample mean + std * eps, eps ~ N(0, I) drawn from `generator`."""
         mean = self.actor(actor_observation)
         eps = torch.randn(mean.shape, generator=generator, dtype=mean.dtype, device=mean.device)
-        return mean + self.actor.std * eps
+        return mean + self.actor.noise_std() * eps
 
     def log_prob(self, actor_observation: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
         return self.actor.distribution(actor_observation).log_prob(action).sum(dim=-1)

@@ -170,7 +170,7 @@ class ActorWeights:
     def from_networks(cls, networks: ControllerNetworks) -> "ActorWeights":
         return cls(NumpyNormalizer.from_torch(networks.actor_normalizer),
                    NumpyMLP.from_torch(networks.actor.mlp, INFERENCE_DTYPE),
-                   networks.actor.std.detach().cpu().numpy().astype(float))
+                   networks.actor.noise_std().detach().cpu().numpy().astype(float))
 
 
 def _check_seed(seed) -> None:

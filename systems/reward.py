@@ -18,6 +18,23 @@ from systems.reward_terms import REWARD_TERMS, RewardInputs, RewardWeights, comp
 NUM_FEET = len(LEG_NAMES)
 
 
+def swing_bookkeeping(in_contact: np.ndarray, was_in_contact: np.ndarray, swing_before: np.ndarray, dt: float,
+                      min_swing: float) -> dict[str, np.ndarray]:
+    """The air-time term's view of one control step of each foot.
+
+    `swing_before` is the raw swing clock at the previous tick (time out of contact,
+    0 in contact). Contact flicker is not a swing: a loss of contact shorter than
+    `min_swing` (RewardWeights.air_time_min_swing) neither ends in a scored touchdown
+    nor counts as time in the air. Returns the scored ``swing_time``,
+    ``first_contact`` (bool) and ``last_swing_duration`` (where first_contact).
+    """
+    threshold = min_swing - 1e-9
+    swing_now = np.where(in_contact, 0.0, swing_before + dt)
+    touchdown = in_contact & ~was_in_contact & (swing_before >= threshold)
+    return {"swing_time": np.where(swing_now >= threshold, swing_now, 0.0), "first_contact": touchdown,
+            "last_swing_duration": np.where(touchdown, swing_before + dt, 0.0)}
+
+
 class RewardSystem(LeafSystem):
     """The 13 reward terms of the step that has just ended, and whether the episode must end.
 
@@ -136,11 +153,9 @@ class RewardSystem(LeafSystem):
         R_WB = quaternion_to_rotation(x[0:4])
         past = self._past(context)
         contact = self._foot_contact(context)
-        was_in_contact = past["contact_prev"] > 0.5
         in_contact = contact > 0.5
-        swing_before = past["swing_time"]
-        swing_now = np.where(in_contact, 0.0, swing_before + self._dt)
-        touchdown = in_contact & ~was_in_contact
+        swing = swing_bookkeeping(in_contact, past["contact_prev"] > 0.5, past["swing_time"], self._dt,
+                                  self._weights.air_time_min_swing)
         poses = self._poses_port.Eval(context)
         velocities = self._velocities_port.Eval(context)
         w, v, r = np.empty((NUM_FEET, 3)), np.empty((NUM_FEET, 3)), np.empty((NUM_FEET, 3))
@@ -163,9 +178,8 @@ class RewardSystem(LeafSystem):
             q_des=one(self._q_des_port.Eval(context)), q_des_prev=one(past["q_des_prev"]),
             q_des_prev2=one(past["q_des_prev2"]),
             foot_contact=one(in_contact), foot_velocity_xy=one(foot_v),
-            swing_time=one(swing_now),
-            last_swing_duration=one(np.where(touchdown, swing_before + self._dt, 0.0)),
-            first_contact=one(touchdown), dt=self._dt)
+            swing_time=one(swing["swing_time"]), last_swing_duration=one(swing["last_swing_duration"]),
+            first_contact=one(swing["first_contact"]), dt=self._dt)
 
     # --- callbacks ----------------------------------------------------------------------------
     def CalcRewardTerms(self, context, output: BasicVector) -> None:

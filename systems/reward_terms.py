@@ -32,7 +32,8 @@ Conventions (all documented choices):
   moving command: ``sum_i first_contact_i (last_swing_duration_i - 0.5)``
   (rewarded at touchdown, legged_gym style, so each swing is counted once);
   zero command: ``-sum_i swing_time_i`` (every step a foot is in the air is
-  penalised).
+  penalised). Losses of contact shorter than ``air_time_min_swing`` (0.025 s)
+  are not swings (the RewardSystem filters them; see that field).
 - **Only positive rewards** (``RewardWeights.only_positive_rewards``, default
   True, legged_gym's option of the same name): the per-step sum of the 13
   terms is clipped at zero before the termination penalty is added. With the
@@ -103,10 +104,20 @@ class RewardWeights:
     only_positive_rewards: bool = True
     """Clip the per-step sum of the 13 terms at 0 before adding the termination penalty (legged_gym);
     see the module docstring for why."""
+    air_time_min_swing: float = 0.025
+    """Shortest loss of foot contact that counts as a swing for the air-time term, s, in [0, 1).
+    Shorter gaps are contact flicker (a foot tapping under action noise, or bouncing on the compliant
+    contact) and count as stance: without this, 85 % of the "swings" of a standing policy were 1-2
+    control ticks, each a -0.03 touchdown penalty. legged_gym filters the same way (contact OR the
+    previous step's contact, one 20 ms step); 0.025 s drops gaps of 1 and 2 ticks at 100 Hz."""
 
     def __post_init__(self):
         for f in dataclasses.fields(self):
             v = getattr(self, f.name)
+            if f.name == "air_time_min_swing":
+                if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0 <= v < 1):
+                    raise ValueError(f"air_time_min_swing: must be a number of seconds in [0, 1), got {v!r}")
+                continue
             if f.name in ("scale_by_dt", "only_positive_rewards"):
                 if not isinstance(v, (bool, np.bool_)):
                     raise ValueError(f"{f.name}: must be a bool, got {v!r}")

@@ -193,3 +193,34 @@ def test_only_positive_rewards_clips_the_per_step_sum_not_the_penalty():
     np.testing.assert_allclose(raw, [13 * -0.01 - 0.2, 13 * 0.002], rtol=1e-12)
     with pytest.raises(ValueError, match="only_positive_rewards"):
         RewardWeights(only_positive_rewards=1)
+
+
+def test_contact_flicker_is_not_a_swing():
+    """A foot that loses contact for 1-2 ticks (10-20 ms) is tapping, not stepping: no touchdown is
+    scored and no air time accrues; from 3 ticks on it is a swing."""
+    from systems.reward import swing_bookkeeping
+
+    dt, min_swing = 0.01, 0.025
+
+    def run(pattern):
+        """Contacts per tick (1 in contact) -> the touchdowns scored and the scored swing times."""
+        swing, was, scored, air = 0.0, True, [], []
+        for c in pattern:
+            out = swing_bookkeeping(np.array([bool(c)]), np.array([was]), np.array([swing]), dt, min_swing)
+            if out["first_contact"][0]:
+                scored.append(round(float(out["last_swing_duration"][0]), 6))
+            air.append(round(float(out["swing_time"][0]), 6))
+            swing, was = (0.0 if c else swing + dt), bool(c)
+        return scored, air
+
+    assert run([1, 0, 1, 1, 0, 0, 1]) == ([], [0, 0, 0, 0, 0, 0, 0])  # gaps of 1 and 2 ticks: flicker
+    scored, air = run([1, 0, 0, 0, 1])
+    assert scored == [0.04] and air == [0, 0, 0, 0.03, 0]  # 3 ticks out of contact: a 0.04 s swing
+    # With the filter off every gap is a swing, as before the filter existed.
+    out = swing_bookkeeping(np.array([True]), np.array([False]), np.array([0.01]), dt, 0.0)
+    assert out["first_contact"][0] and out["last_swing_duration"][0] == pytest.approx(0.02)
+
+
+def test_air_time_min_swing_is_checked():
+    with pytest.raises(ValueError, match=r"air_time_min_swing: must be a number of seconds in \[0, 1\)"):
+        RewardWeights(air_time_min_swing=-0.01)

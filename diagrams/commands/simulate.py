@@ -1,7 +1,10 @@
-"""`ppal simulate`: a reference robot (or a sampled variant) in the simulation Diagram.
+"""`ppal simulate`: a reference robot (or a sampled variant) in closed loop with a controller.
 
-Until a learned controller is loaded the robot holds its nominal pose with the
-joint PD (static standing targets, see diagrams/standing.py).
+With no arguments it runs the shipped MorAL+ controller (``checkpoints/moral_plus/policy.pt``)
+on A1 through the demo command sequence (stand, forward, lateral, turn, stop;
+diagrams/command_schedule.py) and reports tracking RMSE and falls. ``--standing``
+holds the nominal pose with the joint PD instead (what the default was before a
+controller was shipped, and still the fallback when none is).
 """
 
 from __future__ import annotations
@@ -14,12 +17,14 @@ from diagrams.commands.output import add_json_flag, emit
 def register(subparsers) -> None:
     from models.reference_robots import DEFAULT_ROBOT, REFERENCE_ROBOTS
 
-    p = subparsers.add_parser("simulate", help="simulate a robot in the simulation Diagram",
+    p = subparsers.add_parser("simulate", help="simulate a robot in closed loop with a controller",
                               description=__doc__.splitlines()[0])
     p.add_argument("--robot", default=DEFAULT_ROBOT,
                    help=f"reference robot ({', '.join(REFERENCE_ROBOTS)}) or a morphology YAML file "
                         f"(default {DEFAULT_ROBOT})")
-    p.add_argument("--seconds", type=float, default=5.0, help="simulated seconds (default 5)")
+    p.add_argument("--seconds", type=float, default=None,
+                   help="simulated seconds (default: the command schedule's length, 16 s for the demo; "
+                        "5 s with --commands random or --standing)")
     p.add_argument("--seed", type=int, default=0, help="seed of every random draw (default 0)")
     p.add_argument("--sample", type=int, default=None, metavar="K",
                    help="use admitted sampled configuration K of the robot (drawn with --seed)")
@@ -27,10 +32,16 @@ def register(subparsers) -> None:
     p.add_argument("--terrain-sr", type=float, default=0.1,
                    help="terrain sampling range in (0, 1]: 0.1 easy, 1 the paper's whole table (default 0.1)")
     p.add_argument("--variant", default=None,
-                   help="run the learned controller of this variant (moral, moral_blind, moral_plus, ppal) "
-                        "in closed loop with random velocity commands; default: hold the nominal pose")
+                   help="controller variant (moral, moral_blind, moral_plus, ppal); default: the checkpoint's, "
+                        "else moral_plus when its checkpoint is shipped")
     p.add_argument("--checkpoint", type=Path, default=None,
-                   help="controller checkpoint for --variant (without one: freshly initialised networks)")
+                   help="controller checkpoint (default: the shipped checkpoints/<variant>/policy.pt; "
+                        "without one, freshly initialised networks)")
+    p.add_argument("--commands", default="demo", metavar="demo|random|FILE",
+                   help="velocity commands: 'demo' (stand, forward, lateral, turn, stop; default), 'random' "
+                        "(the training distribution, resampled every 4 s, seeded) or a YAML command schedule")
+    p.add_argument("--standing", action="store_true",
+                   help="no learned controller: hold the nominal pose with the joint PD")
     p.add_argument("--time-step", type=float, default=0.005, help="physics step in s (default 0.005)")
     p.add_argument("--meshcat", action="store_true", help="show the run in a Meshcat viewer (prints its URL)")
     p.add_argument("--html", type=Path, default=None, metavar="FILE",
@@ -57,15 +68,57 @@ def resolve_morphology(robot: str, sample: int | None, seed: int):
     return samples[sample]
 
 
+def choose_controller(args):
+    """(variant name or None for the standing PD, checkpoint or None, note or None): the default rule.
+
+    ``--standing`` -> the PD; ``--variant``/``--checkpoint`` -> that controller (the variant read
+    from the checkpoint when only it is given); neither -> MorAL+ when its checkpoint is shipped,
+    else the PD with a note saying so.
+    """
+    from diagrams.default_controller import DEFAULT_VARIANT, shipped_checkpoint
+    from systems.checkpoint import checkpoint_variant
+
+    if args.standing:
+        if args.variant is not None or args.checkpoint is not None:
+            raise ValueError("--standing: holds the pose with the joint PD; drop --variant/--checkpoint")
+        return None, None, None
+    if args.variant is None and args.checkpoint is not None:
+        return checkpoint_variant(args.checkpoint), args.checkpoint, None
+    if args.variant is not None:
+        return args.variant, args.checkpoint, None
+    if shipped_checkpoint(DEFAULT_VARIANT).exists():
+        return DEFAULT_VARIANT, None, None
+    return None, None, (f"ppal simulate: no shipped {shipped_checkpoint(DEFAULT_VARIANT)}: holding the nominal "
+                        "pose with the joint PD (give --variant to run untrained networks)")
+
+
+def command_schedule_for(commands: str):
+    """The CommandSchedule of --commands, or None for the random training distribution."""
+    from diagrams.command_schedule import DEMO_SCHEDULE, load_schedule
+
+    if commands == "demo":
+        return DEMO_SCHEDULE
+    if commands == "random":
+        return None
+    return load_schedule(commands)
+
+
 def run(args) -> int:
+    import sys
+
     from pydrake.systems.analysis import Simulator
 
     from diagrams.monitor import run_monitored
     from diagrams.simulation import SimulationConfig, make_simulation_diagram
     from diagrams.standing import standing_joint_targets
 
-    if not args.seconds > 0:
-        raise ValueError(f"--seconds: must be > 0, got {args.seconds}")
+    variant_name, checkpoint, note = choose_controller(args)
+    if note:
+        print(note, file=sys.stderr)
+    schedule = command_schedule_for(args.commands) if variant_name is not None else None
+    seconds = args.seconds if args.seconds is not None else (schedule.seconds if schedule is not None else 5.0)
+    if not seconds > 0:
+        raise ValueError(f"--seconds: must be > 0, got {seconds}")
     morphology = resolve_morphology(args.robot, args.sample, args.seed)
     config = SimulationConfig(time_step=args.time_step, control_period=max(0.01, args.time_step))
     meshcat = None
@@ -77,9 +130,7 @@ def run(args) -> int:
 
     terrain = make_terrain(args.terrain, sr=args.terrain_sr, seed=args.seed)
     tracking = None
-    if args.variant is None:
-        if args.checkpoint is not None:
-            raise ValueError("--checkpoint: needs --variant")
+    if variant_name is None:
         controller = "standing_pd"
         sim = make_simulation_diagram(morphology, config, terrain=terrain, meshcat=meshcat)
         root = sim.diagram
@@ -88,19 +139,20 @@ def run(args) -> int:
         root.GetInputPort("joint_position_command").FixValue(context, standing_joint_targets(morphology))
     else:
         from diagrams.closed_loop import make_closed_loop
-        from diagrams.tracking import TrackingError
+        from diagrams.tracking import TrackingRecorder
 
-        networks, controller = _load_networks(args.variant, args.checkpoint, args.seed)
-        loop = make_closed_loop(morphology, networks, args.variant, terrain, config, seed=args.seed, meshcat=meshcat)
+        networks, controller = _load_networks(variant_name, checkpoint, args.seed)
+        loop = make_closed_loop(morphology, networks, variant_name, terrain, config, seed=args.seed, meshcat=meshcat,
+                                command_schedule=schedule)
         sim, root = loop.sim, loop.diagram
         context = root.CreateDefaultContext()
         loop.set_initial_state(context, seed=args.seed)
-        tracking = TrackingError(root)
+        tracking = TrackingRecorder(root)
     simulator = Simulator(root, context)
     if meshcat is not None and args.html:
         sim.meshcat_visualizer.StartRecording()
     simulator.Initialize()
-    stats = run_monitored(sim, simulator, args.seconds, stop_on_failure=False,
+    stats = run_monitored(sim, simulator, seconds, stop_on_failure=False,
                           on_check=tracking.accumulate if tracking else None)
     if meshcat is not None and args.html:
         sim.meshcat_visualizer.StopRecording()
@@ -114,7 +166,8 @@ def run(args) -> int:
         "terrain": sim.terrain.name,
         "terrain_sr": args.terrain_sr,
         "controller": controller,
-        "variant": args.variant,
+        "variant": variant_name,
+        "commands": None if variant_name is None else args.commands,
         "seed": args.seed,
         "sample": args.sample,
         "simulated_seconds": stats.simulated_seconds,
@@ -123,20 +176,39 @@ def run(args) -> int:
         "final_base_height": stats.final_base_height,
         "nominal_base_height": stats.nominal_height,
         "fell": stats.fell,
+        "falls": int(stats.fell),
         "failure": stats.failure or None,
+        "failure_time": stats.failure_time if stats.fell else None,
         "html": str(args.html) if args.html else None,
         "meshcat_url": meshcat.web_url() if meshcat is not None else None,
     }
     if tracking is not None:
-        result["mean_tracking_error"] = tracking.summary()
+        # Up to the fall, as ppal evaluate does: a robot lying on the ground tracks nothing.
+        result["tracking"] = tracking.summary(schedule, until=stats.failure_time if stats.fell else float("inf"))
     human = (f"{morphology.name} on {sim.terrain.name} ({controller}): {stats.simulated_seconds:.2f} s simulated in "
              f"{stats.wall_seconds:.2f} s (x{stats.real_time_factor:.1f} real time), final base height "
              f"{stats.final_base_height:.3f} m (nominal {stats.nominal_height:.3f}), "
-             + (f"FELL: {stats.failure} at {stats.failure_time:.2f} s" if stats.fell else "stood"))
+             + (f"FELL: {stats.failure} at {stats.failure_time:.2f} s" if stats.fell else "no fall"))
+    if tracking is not None:
+        human += "\n" + _tracking_table(result["tracking"])
     if args.html:
         human += f"\nreplay written to {args.html}"
     emit(result, args.json, human)
     return 0
+
+
+def _tracking_table(tracking: dict) -> str:
+    def f(x):
+        return "-" if x is None else f"{x:.3f}"
+
+    lines = ["tracking RMSE (command - base velocity, base frame):  v_x m/s  v_y m/s  v_yaw rad/s"]
+    for row in tracking.get("phases", []):
+        c = ", ".join(f"{x:g}" for x in row["command"])
+        lines.append(f"  {row['name']:>8s} ({c}){'':<{max(0, 18 - len(c))}s}  {f(row['rmse_v_x']):>7s}  "
+                     f"{f(row['rmse_v_y']):>7s}  {f(row['rmse_v_yaw']):>7s}")
+    lines.append(f"  {'all':>8s} {'':22s}  {f(tracking['rmse_v_x']):>7s}  {f(tracking['rmse_v_y']):>7s}  "
+                 f"{f(tracking['rmse_v_yaw']):>7s}")
+    return "\n".join(lines)
 
 
 def _load_networks(variant_name: str, checkpoint, seed: int):
