@@ -55,8 +55,8 @@ class CommandSchedule:
 
     phases: list[CommandPhase] = field(default_factory=list)
 
-    def __post_init__(self):
-        self.validate()
+    # No __post_init__ check: yaml_load_typed builds the default (empty) schedule first and fills it
+    # in afterwards. load_schedule and make_schedule_source call validate().
 
     def validate(self) -> None:
         if not self.phases:
@@ -109,6 +109,7 @@ def load_schedule(path) -> CommandSchedule:
 
 def make_schedule_source(schedule: CommandSchedule) -> TrajectorySource:
     """A TrajectorySource whose 3-vector output is the schedule's command at the context time."""
+    schedule.validate()
     starts = list(schedule.starts()) + [schedule.seconds]
     values = np.array([p.command for p in schedule.phases] + [schedule.phases[-1].command], float).T
     trajectory = PiecewisePolynomial.ZeroOrderHold(starts, values)

@@ -45,7 +45,7 @@ class TrackingRecorder:
         t, c, v = self.arrays(until)
         out = _errors(c, v)
         if schedule is not None:
-            index = schedule.phase_index(t - 1e-9)  # a sample at a phase's end time belongs to that phase
+            index = schedule.phase_index(t)  # a phase owns [start, end): the source switches at the start
             out["phases"] = [{"name": p.name, "command": list(map(float, p.command)),
                               "mean_velocity": (v[index == i].mean(axis=0).tolist() if np.any(index == i)
                                                 else None),

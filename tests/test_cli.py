@@ -13,7 +13,7 @@ def ppal(*args, check=True):
 
 
 def test_simulate_json_from_subprocess():
-    out = ppal("simulate", "--robot", "a1", "--seconds", "1", "--json").stdout
+    out = ppal("simulate", "--robot", "a1", "--seconds", "1", "--standing", "--json").stdout
     result = json.loads(out)  # one JSON object, nothing else on stdout
     assert result["robot"] == "a1" and result["fell"] is False
     assert result["simulated_seconds"] == pytest.approx(1.0)
@@ -23,11 +23,36 @@ def test_simulate_json_from_subprocess():
 
 def test_simulate_html_replay(tmp_path):
     html = tmp_path / "replay.html"
-    result = json.loads(ppal("simulate", "--seconds", "0.5", "--html", str(html), "--json").stdout)
+    result = json.loads(ppal("simulate", "--seconds", "0.5", "--standing", "--html", str(html), "--json").stdout)
     text = html.read_text()
     assert result["html"] == str(html)
     assert text.lstrip().lower().startswith("<!doctype html") or "<html" in text[:500].lower()
     assert len(text) > 100_000 and "a1" in text  # self-contained: the viewer's JavaScript is inlined
+
+
+def test_simulate_without_arguments_runs_the_default_demo():
+    """No arguments: the shipped MorAL+ checkpoint through the demo commands, with tracking RMSE and falls
+    (without a shipped checkpoint: the standing PD, and a note on stderr saying why)."""
+    from diagrams.default_controller import shipped_checkpoint
+
+    proc = ppal("simulate", "--json")
+    result = json.loads(proc.stdout)
+    if not shipped_checkpoint("moral_plus").exists():
+        assert result["controller"] == "standing_pd" and "no shipped" in proc.stderr
+        return
+    assert result["controller"] == f"moral_plus:{shipped_checkpoint('moral_plus')}"
+    assert result["robot"] == "a1" and result["commands"] == "demo"
+    assert result["simulated_seconds"] == pytest.approx(16.0) and result["falls"] in (0, 1)
+    phases = result["tracking"]["phases"]
+    assert [p["name"] for p in phases] == ["stand", "forward", "lateral", "turn", "stop"]
+    assert phases[1]["command"] == [0.6, 0.0, 0.0]
+    for row in [result["tracking"], *phases]:
+        assert all(row[f"rmse_{a}"] >= 0 for a in ("v_x", "v_y", "v_yaw"))
+
+
+def test_simulate_standing_refuses_a_controller():
+    proc = ppal("simulate", "--standing", "--variant", "moral_plus", check=False)
+    assert proc.returncode == 2 and "--standing: holds the pose with the joint PD" in proc.stderr
 
 
 def test_simulate_sampled_robot():

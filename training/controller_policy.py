@@ -49,7 +49,7 @@ class ControllerPolicy(nn.Module):
     def distribution(self, obs) -> torch.distributions.Normal:
         n = self.networks
         mean = n.actor(n.actor_normalizer(self._actor_input(obs, self._estimate(obs))))
-        return torch.distributions.Normal(mean, n.actor.std.expand_as(mean))
+        return torch.distributions.Normal(mean, n.actor.noise_std().expand_as(mean))
 
     def value(self, obs) -> torch.Tensor:
         n = self.networks

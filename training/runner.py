@@ -154,6 +154,7 @@ class Runner:
         self.ppo.compute_returns(last)
         stats = self.ppo.update()
         t2 = time.perf_counter()
+        stats["policy/action_std"] = float(self.networks.actor.noise_std().mean())
 
         stats.update(self._curricula(results))
         stats.update(self._rollout_stats(results, cat))

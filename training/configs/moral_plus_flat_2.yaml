@@ -8,6 +8,11 @@
 # - (code, not this file) the air-time term ignores contact flicker shorter than 0.025 s
 #   (rewards.air_time_min_swing): under stage 1's policy 85 % of "swings" were 1-2 ticks, and their
 #   touchdown penalties (-0.0035 per step on A1) outweighed a quarter of the tracking reward.
+# - the per-step reward is not clipped at 0 (rewards.only_positive_rewards: false). Clipping was needed
+#   while a young policy lost reward every step alive (dying early paid); stage 1's policy earns about
+#   +0.02 per step on average, but in a quarter of its steps (large commands it does not follow) the
+#   sum is about -0.006 and clipping made those steps all-zero: no signal towards moving where moving
+#   matters most.
 name: moral_plus_flat_2
 env:
   variant: moral_plus
@@ -22,6 +27,8 @@ runner:
   checkpoint_every: 10
   keep_checkpoints: 3
   iterations: 3000
+rewards:
+  only_positive_rewards: false
 ppo:
   num_mini_batches: 4
   learning_rate: 1.0e-4

@@ -1,0 +1,76 @@
+"""`ppal export`: a training run (and the run it was initialised from) shipped as a checkpoint directory."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+
+import pytest
+import torch
+
+from diagrams.cli import main
+from systems.checkpoint import load_checkpoint
+from training.config import named_config
+from training.export import export_run, lineage
+from training.runner import Runner
+
+
+def _tiny(name, **runner):
+    c = named_config("smoke")
+    env = dataclasses.replace(c.env, robots=["a1"], terrain_kinds=["flat"])
+    r = dataclasses.replace(c.runner, **{"num_envs": 2, "steps_per_env": 8, "workers": 1, "iterations": 2,
+                                         "tensorboard": False, **runner})
+    return dataclasses.replace(c, name=name, env=env, runner=r)
+
+
+@pytest.fixture(scope="module")
+def two_stage_run(tmp_path_factory):
+    """Stage 1: 2 iterations; stage 2: 3 iterations started from stage 1's iteration-1 checkpoint."""
+    root = tmp_path_factory.mktemp("runs")
+    with Runner(_tiny("stage_one"), root / "one", log=lambda m: None) as runner:
+        runner.train()
+    init = str(root / "one" / "checkpoints" / "model_000001.pt")
+    with Runner(_tiny("stage_two", iterations=3, init_checkpoint=init), root / "two", log=lambda m: None) as runner:
+        runner.train()
+    return root
+
+
+def test_export_writes_a_loadable_policy_with_its_training_record(two_stage_run, tmp_path):
+    destination = tmp_path / "checkpoints" / "moral_plus"
+    summary = export_run(two_stage_run / "two", destination)
+    assert sorted(p.name for p in destination.iterdir()) == [
+        "README.md", "config.yaml", "policy.pt", "training.json", "training_curve.png"]
+    networks, config, extra = load_checkpoint(destination / "policy.pt", expected_variant="moral_plus")
+    assert config["name"] == "stage_two"
+    # The weights are the run's newest checkpoint, unchanged.
+    newest, _, _ = load_checkpoint(two_stage_run / "two" / "checkpoints" / "model_000003.pt")
+    for name, value in newest.state_dict().items():
+        assert torch.equal(networks.state_dict()[name], value), name
+    # The lineage: stage 1 counted up to the checkpoint stage 2 started from (iteration 1 of 2).
+    stages = extra["training"]["stages"]
+    assert [s["config_name"] for s in stages] == ["stage_one", "stage_two"]
+    assert [s["iterations"] for s in stages] == [1, 3]
+    assert [s["samples"] for s in stages] == [16, 48] and summary["total_samples"] == 64
+    assert all(s["wall_seconds"] > 0 for s in stages)
+    assert json.loads((destination / "training.json").read_text()) == extra["training"]
+    assert (destination / "training_curve.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    readme = (destination / "README.md").read_text()
+    assert "0.00 M samples" in readme and "| 2 | stage_two | 3 |" in readme
+    assert (destination / "config.yaml").read_text() == (two_stage_run / "two" / "config.yaml").read_text()
+
+
+def test_lineage_stops_where_the_earlier_run_is_gone(two_stage_run, tmp_path):
+    stages = lineage(two_stage_run / "two", 3)
+    assert [s.run_dir.name for s in stages] == ["one", "two"] and stages[0].iteration == 1
+    assert [s.run_dir.name for s in lineage(two_stage_run / "one", 2)] == ["one"]
+
+
+def test_export_cli_and_its_errors(two_stage_run, tmp_path, capsys):
+    assert main(["export", str(two_stage_run / "one"), "--iteration", "1", "--to", str(tmp_path / "out"),
+                 "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["destination"] == str(tmp_path / "out") and out["stages"][0]["last_iteration"] == 1
+    assert main(["export", str(two_stage_run / "one"), "--iteration", "7", "--to", str(tmp_path / "x")]) == 2
+    assert "--iteration: 7 is not among the checkpoints" in capsys.readouterr().err
+    assert main(["export", str(tmp_path), "--to", str(tmp_path / "y")]) == 2
+    assert "is not a training run directory (no config.yaml)" in capsys.readouterr().err

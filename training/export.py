@@ -1,0 +1,268 @@
+"""Ship a trained controller: a run's checkpoint becomes ``checkpoints/<variant>/`` of the repository.
+
+What lands in the destination (``ppal export RUN_DIR``):
+
+- ``policy.pt``: the run's model checkpoint (networks, normalisers, action std, the
+  resolved config), with ``extra.training`` added: the training summary below.
+  ``ppal simulate`` / ``ppal deploy`` / ``ppal evaluate`` read it as they read any checkpoint.
+- ``config.yaml``: the resolved config of the run the weights come from.
+- ``training.json``: how it was trained, stage by stage (a run started with
+  ``--init-checkpoint`` from another run's checkpoint continues that run's
+  *lineage*, which is followed back while the earlier run directory exists):
+  iterations, samples, wall time, samples/s, settings, the machine, and the
+  averages of the last iterations.
+- ``training_curve.png``: rewards, episode length, terminations, learning rate,
+  action std and estimator loss against samples, every stage of the lineage.
+- ``README.md``: the summary in words, written from training.json.
+
+Evaluation reports are added next to these by ``ppal evaluate --out
+checkpoints/<variant>/evaluation/<protocol>`` (see docs/training.md).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import re
+import shutil
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+import yaml
+
+SUMMARY_WINDOW = 20
+"""Iterations averaged for the "final" metrics of a stage."""
+
+SMOOTHING = 20
+"""Iterations of the running mean drawn over the raw curves."""
+
+FINAL_KEYS = ("reward/lin_vel", "reward/ang_vel", "reward/total_per_step", "episode/length_s",
+              "episode/terminated_fraction", "policy/learning_rate", "policy/action_std", "loss/estimator",
+              "perf/samples_per_s")
+
+
+@dataclass
+class Stage:
+    """One training run of a lineage, cut at the iteration the next stage (or the export) took."""
+
+    run_dir: Path
+    config: dict
+    metrics: list[dict]
+    iteration: int
+
+    @property
+    def samples_per_iteration(self) -> int:
+        runner = self.config["runner"]
+        return int(runner["num_envs"]) * int(runner["steps_per_env"])
+
+
+def _checkpoint_iteration(path: Path) -> int | None:
+    match = re.fullmatch(r"model_(\d+)\.pt", path.name)
+    return int(match.group(1)) if match else None
+
+
+def _read_metrics(run_dir: Path, until: int) -> list[dict]:
+    path = run_dir / "metrics.jsonl"
+    if not path.is_file():
+        return []
+    rows = [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+    return [r for r in rows if r.get("iteration", 0) <= until]
+
+
+def lineage(run_dir: Path, iteration: int) -> list[Stage]:
+    """The stages that produced checkpoint `iteration` of `run_dir`, oldest first.
+
+    A stage's ``runner.init_checkpoint`` naming ``<dir>/checkpoints/model_N.pt`` of a run
+    directory that still exists (config.yaml beside it) makes that run, up to N, the stage before."""
+    stages, seen = [], set()
+    while run_dir is not None and run_dir.resolve() not in seen:
+        seen.add(run_dir.resolve())
+        config = yaml.safe_load((run_dir / "config.yaml").read_text())
+        stages.append(Stage(run_dir, config, _read_metrics(run_dir, iteration), iteration))
+        init = config.get("runner", {}).get("init_checkpoint") or ""
+        previous = None
+        if init:
+            path = Path(init)
+            i = _checkpoint_iteration(path)
+            parent = path.parent.parent
+            if i is not None and path.parent.name == "checkpoints" and (parent / "config.yaml").is_file():
+                previous, iteration = parent, i
+        run_dir = previous
+    return stages[::-1]
+
+
+def _machine() -> dict:
+    import importlib.metadata as md
+
+    def version(name):
+        try:
+            return md.version(name)
+        except md.PackageNotFoundError:
+            return None
+
+    return {"platform": platform.platform(), "processor": platform.processor() or platform.machine(),
+            "cpu_count": os.cpu_count(), "python": platform.python_version(), "drake": version("drake"),
+            "torch": torch.__version__, "gpu": torch.cuda.get_device_name(0) if torch.cuda.is_available() else None}
+
+
+def _mean(rows: list[dict], key: str):
+    values = [r[key] for r in rows if isinstance(r.get(key), (int, float)) and np.isfinite(r[key])]
+    return float(np.mean(values)) if values else None
+
+
+def summarize(stages: list[Stage]) -> dict:
+    """training.json's content (plain data)."""
+    out_stages, total_samples, total_seconds = [], 0, 0.0
+    for s in stages:
+        iterations = len(s.metrics)
+        samples = iterations * s.samples_per_iteration
+        seconds = float(sum(r.get("time/iteration_s", 0.0) for r in s.metrics))
+        total_samples += samples
+        total_seconds += seconds
+        runner, env = s.config["runner"], s.config["env"]
+        out_stages.append({
+            "run": s.run_dir.name, "config_name": s.config.get("name"), "iterations": iterations,
+            "last_iteration": s.iteration, "samples": samples, "wall_seconds": seconds,
+            "samples_per_s": samples / seconds if seconds > 0 else None,
+            "settings": {"variant": env["variant"], "robots": env.get("robots"), "terrain_kinds": env.get("terrain_kinds"),
+                         "num_envs": runner["num_envs"], "steps_per_env": runner["steps_per_env"],
+                         "workers": runner["workers"], "backend": runner.get("backend"),
+                         "action_std": runner.get("action_std"), "learn_action_std": runner.get("learn_action_std"),
+                         "init_checkpoint": runner.get("init_checkpoint") or None,
+                         "learning_rate": s.config["ppo"].get("learning_rate"),
+                         "desired_kl": s.config["ppo"].get("desired_kl"), "seed": runner.get("seed")},
+            "final": {k: _mean(s.metrics[-SUMMARY_WINDOW:], k) for k in FINAL_KEYS},
+        })
+    return {"variant": stages[-1].config["env"]["variant"], "stages": out_stages, "total_samples": total_samples,
+            "total_wall_seconds": total_seconds, "machine": _machine(),
+            "note": "wall_seconds sums the iterations' time (collection + PPO update); machine is where the "
+                    "export ran, which is where the last stage trained unless it was copied"}
+
+
+def _running_mean(y: np.ndarray, window: int) -> np.ndarray:
+    """Trailing mean over up to `window` points (shorter at the start)."""
+    c = np.concatenate([[0.0], np.cumsum(y)])
+    n = np.arange(1, len(y) + 1)
+    lo = np.maximum(0, n - window)
+    return (c[n] - c[lo]) / (n - lo)
+
+
+def plot_training_curve(stages: list[Stage], path: Path) -> Path:
+    """training_curve.png: per-iteration metrics against cumulative samples, stage boundaries dashed."""
+    from training.evaluation.plots import _pyplot, _save
+
+    plt = _pyplot()
+    panels = [("reward per step: tracking", ("reward/lin_vel", "reward/ang_vel")),
+              ("reward per step: total (clipped)", ("reward/total_per_step",)),
+              ("episode length (s)", ("episode/length_s",)),
+              ("early-terminated fraction", ("episode/terminated_fraction",)),
+              ("learning rate", ("policy/learning_rate",)),
+              ("action std / estimator loss", ("policy/action_std", "loss/estimator"))]
+    fig, axes = plt.subplots(3, 2, figsize=(10, 8), sharex=True)
+    offset, boundaries = 0, []
+    for s in stages:
+        n = s.samples_per_iteration
+        for ax, (title, keys) in zip(axes.flat, panels):
+            for key, colour in zip(keys, ("tab:blue", "tab:orange")):
+                pts = [(offset + r["iteration"] * n, r[key]) for r in s.metrics
+                       if isinstance(r.get(key), (int, float)) and np.isfinite(r[key])]
+                if pts:
+                    x, y = np.array(pts).T
+                    # Per-iteration values are noisy (a few thousand samples each): raw faint, a running
+                    # mean over SMOOTHING iterations on top.
+                    ax.plot(x / 1e6, y, color=colour, lw=0.5, alpha=0.3)
+                    ax.plot(x / 1e6, _running_mean(y, SMOOTHING), color=colour, lw=1.2,
+                            label=key.split("/")[1] if s is stages[0] else None)
+            ax.set_title(title, fontsize=9)
+        offset += len(s.metrics) * n
+        boundaries.append(offset)
+    for ax in axes.flat:
+        for b in boundaries[:-1]:
+            ax.axvline(b / 1e6, color="grey", ls="--", lw=0.8)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7)
+    axes.flat[4].set_yscale("log")
+    axes.flat[5].set_yscale("log")
+    for ax in axes[-1]:
+        ax.set_xlabel("samples (millions)")
+    fig.suptitle(f"{stages[-1].config['env']['variant']}: " + " -> ".join(s.run_dir.name for s in stages), fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def _readme(summary: dict, destination: Path) -> str:
+    def hours(s):
+        return f"{s / 3600:.1f} h"
+
+    lines = [f"# {summary['variant']}: shipped controller", "",
+             f"`policy.pt` is read by `ppal simulate`, `ppal deploy` and `ppal evaluate` "
+             f"(`--checkpoint {destination.as_posix()}/policy.pt`; `ppal simulate` and `ppal deploy` load it "
+             f"by default for variant {summary['variant']}).", "",
+             "## How it was trained", "",
+             f"{summary['total_samples'] / 1e6:.2f} M samples in {hours(summary['total_wall_seconds'])} of "
+             f"training time, in {len(summary['stages'])} stage(s):", "",
+             "| stage | config | iterations | samples | wall time | samples/s | envs x steps | workers | "
+             "lin_vel/step (last 20) | episode s | terminated |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for i, s in enumerate(summary["stages"], 1):
+        f, st = s["final"], s["settings"]
+
+        def num(x, fmt):
+            return "-" if x is None else format(x, fmt)
+
+        lines.append(f"| {i} | {s['config_name']} | {s['iterations']} | {s['samples'] / 1e6:.2f} M | "
+                     f"{hours(s['wall_seconds'])} | {num(s['samples_per_s'], '.0f')} | "
+                     f"{st['num_envs']} x {st['steps_per_env']} | {st['workers']} | "
+                     f"{num(f['reward/lin_vel'], '.4f')} | {num(f['episode/length_s'], '.1f')} | "
+                     f"{num(f['episode/terminated_fraction'], '.2f')} |")
+    m = summary["machine"]
+    lines += ["", f"Exported on {m['platform']}, {m['cpu_count']} CPU(s), GPU {m['gpu'] or 'none'}, drake {m['drake']}, "
+              f"torch {m['torch']}. The maximum lin_vel reward per step is 0.03 (weight 3 x dt 0.01).", "",
+              "Resolved settings of the last stage: `config.yaml`; every stage: `training.json`; curves: "
+              "`training_curve.png`. How to reproduce or extend it: docs/training.md.", ""]
+    return "\n".join(lines)
+
+
+def export_run(run_dir, destination, iteration: int | None = None) -> dict:
+    """Copy checkpoint `iteration` (default: the newest) of `run_dir` to `destination`; see the module docstring.
+
+    Returns the training summary. Files are written atomically (tmp + rename); nothing in `run_dir` changes.
+    """
+    from systems.checkpoint import load_checkpoint
+
+    run_dir, destination = Path(run_dir), Path(destination)
+    checkpoint_dir = run_dir / "checkpoints"
+    if not (run_dir / "config.yaml").is_file():
+        raise ValueError(f"run_dir: {run_dir} is not a training run directory (no config.yaml)")
+    available = sorted(i for i in (_checkpoint_iteration(p) for p in checkpoint_dir.glob("model_*.pt")) if i is not None)
+    if not available:
+        raise ValueError(f"run_dir: no model_*.pt checkpoint in {checkpoint_dir}")
+    if iteration is None:
+        iteration = available[-1]
+    elif iteration not in available:
+        raise ValueError(f"--iteration: {iteration} is not among the checkpoints of {run_dir}: {available}")
+    source = checkpoint_dir / f"model_{iteration:06d}.pt"
+    load_checkpoint(source)  # refuses a checkpoint that would not load later
+
+    stages = lineage(run_dir, iteration)
+    summary = summarize(stages)
+    destination.mkdir(parents=True, exist_ok=True)
+
+    payload = torch.load(source, map_location="cpu", weights_only=True)
+    payload.setdefault("extra", {})["training"] = json.loads(json.dumps(summary))
+    _atomic(destination / "policy.pt", lambda p: torch.save(payload, p))
+    _atomic(destination / "config.yaml", lambda p: shutil.copyfile(run_dir / "config.yaml", p))
+    _atomic(destination / "training.json", lambda p: Path(p).write_text(json.dumps(summary, indent=2) + "\n"))
+    plot_training_curve(stages, destination / "training_curve.png")
+    _atomic(destination / "README.md", lambda p: Path(p).write_text(_readme(summary, destination)))
+    load_checkpoint(destination / "policy.pt")
+    return summary
+
+
+def _atomic(path: Path, write) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    write(tmp)
+    tmp.replace(path)
