@@ -331,3 +331,19 @@ def test_stored_observations_are_what_the_controller_saw():
     actor = result.actor.reshape(-1, result.actor.shape[-1])
     assert np.abs(actor[:, layout["velocity_estimate"]] - estimate[:, :3]).max() < 1e-4
     assert np.abs(actor[:, layout["morphology_estimate"]] - estimate[:, 3:]).max() < 1e-4
+
+
+def test_speed_ratios_measure_achieved_fraction_of_the_command():
+    from systems.policy import actor_observation_layout
+    from training.runner import speed_ratios
+
+    o = actor_observation_layout("moral_plus")["observation"].start
+    actor, critic = torch.zeros(3, 2, 77), torch.zeros(3, 2, 221)
+    actor[..., o + 42:o + 45] = torch.tensor([0.5, 0.0, 1.0])  # every step: 0.5 m/s forward, 1 rad/s
+    critic[..., 0:3] = torch.tensor([0.25, 0.1, 0.0])  # half the speed (the sideways drift is not credit)
+    actor[..., o + 5] = 0.8  # omega_z
+    actor[0, 0, o + 42:o + 45] = torch.tensor([0.05, 0.0, 0.05])  # too small to judge: left out
+    ratios = speed_ratios(actor, critic, "moral_plus")
+    assert ratios["tracking/planar_speed_ratio"] == pytest.approx(0.5)
+    assert ratios["tracking/yaw_rate_ratio"] == pytest.approx(0.8)
+    assert speed_ratios(torch.zeros(1, 1, 77), torch.zeros(1, 1, 221), "moral_plus") == {}

@@ -48,6 +48,33 @@ from training.pool import make_pool
 from training.ppo import PPO
 from training.worker import RolloutRequest, WorkerSpec
 
+MIN_RATIO_COMMAND = 0.1
+"""Commands (m/s or rad/s) below this are left out of the speed ratios: their ratio is noise."""
+
+
+def speed_ratios(actor: torch.Tensor, critic: torch.Tensor, variant_name: str) -> dict:
+    """How much of the commanded motion the robots achieve, unconfounded by which commands were drawn.
+
+    ``tracking/planar_speed_ratio``: mean of (v_xy . c_xy) / |c_xy|^2 over steps whose planar command
+    is at least MIN_RATIO_COMMAND; ``tracking/yaw_rate_ratio``: mean of omega_z c_omega / c_omega^2
+    likewise. 0 for a robot that stands still, 1 for perfect tracking. The command and omega_B come from
+    o^h in the actor observation, the true base velocity from the critic's."""
+    from systems.policy import actor_observation_layout
+
+    o = actor_observation_layout(variant_name)["observation"].start
+    command, omega = actor[..., o + 42:o + 45].reshape(-1, 3), actor[..., o + 3:o + 6].reshape(-1, 3)
+    v = critic[..., 0:3].reshape(-1, 3)
+    out = {}
+    planar = command[:, :2].norm(dim=1)
+    keep = planar >= MIN_RATIO_COMMAND
+    if keep.any():
+        out["tracking/planar_speed_ratio"] = float(
+            ((v[keep, :2] * command[keep, :2]).sum(1) / planar[keep] ** 2).mean())
+    keep = command[:, 2].abs() >= MIN_RATIO_COMMAND
+    if keep.any():
+        out["tracking/yaw_rate_ratio"] = float((omega[keep, 2] / command[keep, 2]).mean())
+    return out
+
 HISTORY_SIZE = 270
 
 
@@ -198,6 +225,7 @@ class Runner:
         terms = cat("reward_terms").double().mean(dim=(0, 1))
         out = {f"reward/{name}": float(v) for name, v in zip(REWARD_TERMS, terms)}
         out["reward/total_per_step"] = float(cat("rewards").double().mean())
+        out.update(speed_ratios(cat("actor").double(), cat("critic").double(), self.config.env.variant))
         episodes = [e for r in results for e in r.episodes]
         out["episode/count"] = len(episodes)
         if episodes:
