@@ -74,3 +74,26 @@ def test_export_cli_and_its_errors(two_stage_run, tmp_path, capsys):
     assert "--iteration: 7 is not among the checkpoints" in capsys.readouterr().err
     assert main(["export", str(tmp_path), "--to", str(tmp_path / "y")]) == 2
     assert "is not a training run directory (no config.yaml)" in capsys.readouterr().err
+
+
+def test_export_with_the_standard_evaluations(two_stage_run, tmp_path, capsys):
+    from training.export import STANDARD_EVALUATIONS
+
+    destination = tmp_path / "shipped"
+    assert main(["export", str(two_stage_run / "two"), "--to", str(destination), "--evaluate", "--segments", "1",
+                 "--seconds", "0.3", "--workers", "1", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert set(out["evaluation"]) == set(STANDARD_EVALUATIONS)
+    readme = (destination / "README.md").read_text()
+    for name in STANDARD_EVALUATIONS:
+        results = json.loads((destination / "evaluation" / name / "results.json").read_text())
+        assert results["checkpoint"] == str(destination / "policy.pt")
+        assert f"### {name}:" in readme
+    assert json.loads((destination / "evaluation" / "success_80" / "results.json").read_text())[
+        "config"]["range_fraction"] == 0.8
+    assert "| laikago (unseen) |" in readme
+    # A new export replaces the weights, so the old reports go with them.
+    assert main(["export", str(two_stage_run / "two"), "--to", str(destination)]) == 0
+    assert not (destination / "evaluation").exists() and "## Evaluation" not in (destination / "README.md").read_text()
+    assert main(["export", str(two_stage_run / "two"), "--to", str(destination), "--segments", "2"]) == 2
+    assert "--segments/--seconds/--workers: only with --evaluate" in capsys.readouterr().err

@@ -15,8 +15,11 @@ What lands in the destination (``ppal export RUN_DIR``):
   action std and estimator loss against samples, every stage of the lineage.
 - ``README.md``: the summary in words, written from training.json.
 
-Evaluation reports are added next to these by ``ppal evaluate --out
-checkpoints/<variant>/evaluation/<protocol>`` (see docs/training.md).
+With ``--evaluate`` (:func:`evaluate_shipped`) the standard evaluations of
+:data:`STANDARD_EVALUATIONS` run on the shipped ``policy.pt`` and land in
+``evaluation/<name>/`` (report.md, results.json/csv, plots), and the README
+gains their tables. The settings are fixed here, not chosen per checkpoint, so
+every shipped controller is measured the same way.
 """
 
 from __future__ import annotations
@@ -193,6 +196,87 @@ def plot_training_curve(stages: list[Stage], path: Path) -> Path:
     return _save(fig, path)
 
 
+STANDARD_EVALUATIONS = {
+    "success_80": ("success", {"range_fraction": 0.8}),
+    "success": ("success", {}),
+    "tracking_flat": ("tracking", {"terrains": ["flat"]}),
+}
+"""name -> (protocol, protocol-config overrides) run by ``ppal export --evaluate``, on the protocols'
+default robots (A1, Laikago (unseen), ANYmal C for SR*; ANYmal C for tracking) and 100 (SR*) / 15
+(tracking) segments of 20 s:
+
+- ``success_80``: SR* at 80 % of the training command ranges (the target of issue 8 and the paper's
+  robustness figures);
+- ``success``: SR* over the full training ranges (the paper's SR* protocol);
+- ``tracking_flat``: tracking and estimator RMSE on flat ground, with and without the 6 kg payload
+  (the layout of the paper's tables)."""
+
+
+def evaluate_shipped(destination, segments: int | None = None, seconds: float | None = None,
+                     workers: int | None = None, progress: bool = False) -> dict:
+    """Run STANDARD_EVALUATIONS on destination/policy.pt into destination/evaluation/<name>/ and rewrite
+    the README with their tables; `segments`/`seconds` shrink them (tests, quick looks). Returns
+    name -> rows."""
+    from training.evaluation import evaluate, protocol_config, write_evaluation
+
+    destination = Path(destination)
+    workers = (os.cpu_count() or 1) if workers is None else int(workers)
+    out = {}
+    for name, (protocol, overrides) in STANDARD_EVALUATIONS.items():
+        fields = dict(overrides)
+        if segments is not None:
+            fields["segments"] = int(segments)
+        if seconds is not None:
+            fields["segment_seconds"] = float(seconds)
+        evaluation = evaluate(protocol, destination / "policy.pt", None, protocol_config(protocol, **fields),
+                              workers=workers, progress=progress)
+        write_evaluation(evaluation, destination / "evaluation" / name)
+        out[name] = evaluation.rows
+    write_readme(destination)
+    return out
+
+
+def _evaluation_section(destination: Path) -> list[str]:
+    lines = []
+    for name in STANDARD_EVALUATIONS:
+        path = destination / "evaluation" / name / "results.json"
+        if not path.is_file():
+            continue
+        results = json.loads(path.read_text())
+        c = results["config"]
+        lines += [f"### {name}: `{results['protocol']}`", "",
+                  f"{c['segments']} segment(s) of {c['segment_seconds']:g} s per row, commands over "
+                  f"{100 * c['range_fraction']:g} % of the training ranges, resampled every "
+                  f"{c['resample_period']:g} s; report: [evaluation/{name}/report.md](evaluation/{name}/report.md)", "",
+                  "| robot | " + ("terrain | payload kg | " if results["protocol"] == "tracking" else "")
+                  + "SR* [95 % CI] | falls | v_x | v_y | v_θ | e_x | e_y | e_z |",
+                  "|---|" + ("---|---|" if results["protocol"] == "tracking" else "") + "---|---|---|---|---|---|---|---|"]
+        for r in results["rows"]:
+            robot = r["robot"] + (" (unseen)" if r["robot"] == "laikago" else "")
+            extra = f"{r['terrain']} | {r['payload']:g} | " if results["protocol"] == "tracking" else ""
+            rmse = " | ".join("-" if r[f"rmse_{k}"] is None else f"{r[f'rmse_{k}']:.3f}"
+                              for k in ("v_x", "v_y", "v_yaw", "e_x", "e_y", "e_z"))
+            lines.append(f"| {robot} | {extra}{r['sr']:.2f} [{r['sr_low']:.2f}, {r['sr_high']:.2f}] | "
+                         f"{r['falls']}/{r['segments']} | {rmse} |")
+        lines.append("")
+    if lines:
+        lines = ["## Evaluation (`ppal export --evaluate`, training/export.py STANDARD_EVALUATIONS)", "",
+                 "RMSE of command minus base velocity (v_x, v_y m/s; v_θ rad/s) and of the velocity estimate "
+                 "(e_x, e_y, e_z m/s), over every sample of every segment; SR* and the success criterion are "
+                 "defined in docs/evaluation.md.", ""] + lines
+    return lines
+
+
+def write_readme(destination) -> Path:
+    """README.md from training.json and whatever evaluation/<name>/results.json exist."""
+    destination = Path(destination)
+    summary = json.loads((destination / "training.json").read_text())
+    text = _readme(summary, destination) + "\n".join(_evaluation_section(destination))
+    path = destination / "README.md"
+    _atomic(path, lambda p: Path(p).write_text(text.rstrip() + "\n"))
+    return path
+
+
 def _readme(summary: dict, destination: Path) -> str:
     def hours(s):
         return f"{s / 3600:.1f} h"
@@ -257,7 +341,9 @@ def export_run(run_dir, destination, iteration: int | None = None) -> dict:
     _atomic(destination / "config.yaml", lambda p: shutil.copyfile(run_dir / "config.yaml", p))
     _atomic(destination / "training.json", lambda p: Path(p).write_text(json.dumps(summary, indent=2) + "\n"))
     plot_training_curve(stages, destination / "training_curve.png")
-    _atomic(destination / "README.md", lambda p: Path(p).write_text(_readme(summary, destination)))
+    # Reports of an earlier export describe other weights: gone, so the README cannot mix them up.
+    shutil.rmtree(destination / "evaluation", ignore_errors=True)
+    write_readme(destination)
     load_checkpoint(destination / "policy.pt")
     return summary
 

@@ -19,6 +19,14 @@ def register(subparsers) -> None:
     p.add_argument("--iteration", type=int, default=None, help="which checkpoint (default: the newest)")
     p.add_argument("--to", type=Path, default=None,
                    help="destination directory (default: the repository's checkpoints/<variant>/)")
+    p.add_argument("--evaluate", action="store_true",
+                   help="also run the standard evaluations (training/export.py STANDARD_EVALUATIONS: SR* at 80 %% "
+                        "and 100 %% of the command ranges on A1, Laikago, ANYmal C; tracking RMSE on flat ground) "
+                        "into <destination>/evaluation/ and add their tables to the README")
+    p.add_argument("--segments", type=int, default=None,
+                   help="with --evaluate: segments per row (default: the protocols' 100 / 15)")
+    p.add_argument("--seconds", type=float, default=None, help="with --evaluate: seconds per segment (default 20)")
+    p.add_argument("--workers", type=int, default=None, help="with --evaluate: worker processes (default: CPU count)")
     add_json_flag(p)
     p.set_defaults(func=run)
 
@@ -27,16 +35,23 @@ def run(args) -> int:
     import yaml
 
     from diagrams.default_controller import CHECKPOINTS_DIR
-    from training.export import export_run
+    from training.export import evaluate_shipped, export_run
 
     config = args.run_dir / "config.yaml"
     if not config.is_file():
         raise ValueError(f"run_dir: {args.run_dir} is not a training run directory (no config.yaml)")
     variant = yaml.safe_load(config.read_text())["env"]["variant"]
     destination = args.to if args.to is not None else CHECKPOINTS_DIR / variant
+    if not args.evaluate and (args.segments is not None or args.seconds is not None or args.workers is not None):
+        raise ValueError("--segments/--seconds/--workers: only with --evaluate")
     summary = export_run(args.run_dir, destination, args.iteration)
     result = {"destination": str(destination), **summary}
+    if args.evaluate:
+        result["evaluation"] = evaluate_shipped(destination, args.segments, args.seconds, args.workers,
+                                                progress=not args.json)
     human = (f"exported {args.run_dir} ({summary['total_samples'] / 1e6:.2f} M samples over "
              f"{len(summary['stages'])} stage(s), {summary['total_wall_seconds'] / 3600:.1f} h) to {destination}")
+    if args.evaluate:
+        human += f"\nevaluation reports in {destination / 'evaluation'}; tables in {destination / 'README.md'}"
     emit(result, args.json, human)
     return 0
