@@ -80,7 +80,13 @@ def test_recorded_log_replays_and_reproduces_the_commands(standing_run):
 def test_deploy_replay_cli(standing_run, tmp_path, capsys):
     _, _, _, _, log = standing_run
     out = tmp_path / "replayed.lcmlog"
-    assert main(["deploy", "--replay", str(log), "--soft-start", "0.5", "--soft-start-gain", "0.6", "--replay-out", str(out), "--json"]) == 0
+    # The networks that were recorded (untrained, seed 0), named explicitly: the default would be the
+    # shipped checkpoint once one exists.
+    from systems.checkpoint import save_checkpoint
+    checkpoint = tmp_path / "seed0.pt"
+    save_checkpoint(checkpoint, make_networks(VARIANT, 0), config={})
+    assert main(["deploy", "--replay", str(log), "--checkpoint", str(checkpoint), "--soft-start", "0.5",
+                 "--soft-start-gain", "0.6", "--replay-out", str(out), "--json"]) == 0
     result = json.loads(capsys.readouterr().out)
     assert result["commands_replayed"] == result["commands_recorded"] == 501
     assert result["max_command_difference"] == 0.0 and result["final_mode"] == "running"
