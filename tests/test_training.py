@@ -193,13 +193,19 @@ def test_smoke_training_checkpoints_and_resumes(tmp_path, capsys):
             json.dumps(runner.robot_curriculum.state_dict(), default=lambda x: x.tolist()))
         assert runner.config == load_config(run_dir / "config.yaml")
 
-    # A new run can start from this run's networks (fresh optimiser and curricula).
+    # A new run can start from this run's networks (fresh optimiser and curricula); the action std is the
+    # new config's (exploration is the new run's choice).
     init = dataclasses.replace(load_config(run_dir / "config.yaml"), runner=dataclasses.replace(
-        load_config(run_dir / "config.yaml").runner, init_checkpoint=str(run_dir / "checkpoints" / "model_000002.pt")))
+        load_config(run_dir / "config.yaml").runner, init_checkpoint=str(run_dir / "checkpoints" / "model_000002.pt"),
+        action_std=0.3))
     with Runner(init, tmp_path / "second", log=lambda m: None) as runner:
         from systems.checkpoint import load_checkpoint
         stored, _, _ = load_checkpoint(run_dir / "checkpoints" / "model_000002.pt")
+        assert torch.allclose(stored.actor.std, torch.full((12,), 0.5))
         for name, value in stored.state_dict().items():
+            if name == "actor_critic.actor.std":
+                assert torch.allclose(runner.networks.actor.std, torch.full((12,), 0.3))
+                continue
             assert torch.equal(runner.networks.state_dict()[name], value), name
         assert runner.iteration == 0 and load_config(tmp_path / "second" / "config.yaml") == init
 

@@ -100,9 +100,9 @@ class RunnerConfig:
     max_worker_restarts: int = 20
     """Give up (raise) after this many worker replacements in one run."""
     init_checkpoint: str = ""
-    """Start a new run from the networks (weights, normalisers, action std) of this model checkpoint
-    (a model_N.pt or a shipped policy.pt) with a fresh optimiser and curricula; '' starts from
-    freshly initialised networks."""
+    """Start a new run from the networks (weights and normalisers) of this model checkpoint (a model_N.pt
+    or a shipped policy.pt) with a fresh optimiser and curricula, and the action std of this config
+    (runner.action_std); '' starts from freshly initialised networks."""
     tensorboard: bool = True
     """Write TensorBoard scalars next to metrics.jsonl."""
     progress: bool = True

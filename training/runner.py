@@ -327,8 +327,12 @@ class Runner:
             raise ValueError(f"runner.init_checkpoint: no such file {path}")
         networks, _, _ = load_checkpoint(path, self.config.env.variant)
         self.networks.load_state_dict(networks.state_dict())
+        # Exploration is this run's choice: the action std starts at runner.action_std, not the checkpoint's.
+        previous = float(self.networks.actor.std.detach().mean())
+        with torch.no_grad():
+            self.networks.actor.std.fill_(self.config.runner.action_std)
         self.networks.train()
-        self.log(f"networks initialised from {path}")
+        self.log(f"networks initialised from {path} (action std {previous:g} -> {self.config.runner.action_std:g})")
 
     def _truncate_metrics(self) -> None:
         """Drop metrics of iterations after the checkpoint resumed from (a crash can leave some): the
