@@ -306,15 +306,23 @@ def compute_rewards(inputs: RewardInputs, weights: RewardWeights | None = None) 
     return {name: getattr(w, name) * scale * kernel(inputs) for name, kernel in KERNELS.items()}
 
 
-def total_reward(terms: dict[str, np.ndarray], terminated: np.ndarray, weights: RewardWeights | None = None
-                 ) -> np.ndarray:
+TRACKING_TERMS = ("lin_vel", "ang_vel")
+"""The terms a penalty curriculum leaves alone (training/curriculum/penalties.py)."""
+
+
+def total_reward(terms: dict[str, np.ndarray], terminated: np.ndarray, weights: RewardWeights | None = None,
+                 penalty_scale: float = 1.0) -> np.ndarray:
     """(N,) sum of the terms (clipped at 0 with ``only_positive_rewards``) plus the (unscaled)
-    termination penalty where `terminated`."""
+    termination penalty where `terminated`. Every term but TRACKING_TERMS is multiplied by
+    `penalty_scale` (the curriculum factor k_c; 1 = the paper's weights)."""
     w = RewardWeights() if weights is None else weights
     missing = [t for t in REWARD_TERMS if t not in terms]
     if missing:
         raise ValueError(f"terms: missing reward term(s) {missing}; expected all of {REWARD_TERMS}")
-    total = np.sum([np.asarray(terms[t], float) for t in REWARD_TERMS], axis=0)
+    if not (math.isfinite(penalty_scale) and 0 <= penalty_scale <= 1):
+        raise ValueError(f"penalty_scale: must be in [0, 1], got {penalty_scale!r}")
+    total = np.sum([np.asarray(terms[t], float) * (1.0 if t in TRACKING_TERMS else penalty_scale)
+                    for t in REWARD_TERMS], axis=0)
     terminated = np.asarray(terminated, dtype=bool)
     if terminated.shape != total.shape:
         raise ValueError(f"terminated: expected shape {total.shape}, got {terminated.shape}")

@@ -224,3 +224,30 @@ def test_contact_flicker_is_not_a_swing():
 def test_air_time_min_swing_is_checked():
     with pytest.raises(ValueError, match=r"air_time_min_swing: must be a number of seconds in \[0, 1\)"):
         RewardWeights(air_time_min_swing=-0.01)
+
+
+def test_penalty_scale_multiplies_all_but_the_tracking_terms():
+    terms = {t: np.array([0.0]) for t in REWARD_TERMS}
+    terms["lin_vel"], terms["ang_vel"] = np.array([0.03]), np.array([0.01])
+    terms["foot_slip"], terms["air_time"] = np.array([-0.02]), np.array([-0.01])
+    w = RewardWeights(only_positive_rewards=False)
+    assert total_reward(terms, np.array([False]), w)[0] == pytest.approx(0.01)
+    assert total_reward(terms, np.array([False]), w, penalty_scale=0.5)[0] == pytest.approx(0.025)
+    # The termination penalty is an event, not a penalty term: never scaled.
+    assert total_reward(terms, np.array([True]), w, penalty_scale=0.5)[0] == pytest.approx(0.025 - 0.2)
+    with pytest.raises(ValueError, match=r"penalty_scale: must be in \[0, 1\]"):
+        total_reward(terms, np.array([False]), w, penalty_scale=1.5)
+
+
+def test_penalty_curriculum_schedule():
+    from training.curriculum.penalties import PenaltyCurriculumConfig
+
+    off = PenaltyCurriculumConfig()
+    assert off.scale(0) == 1.0 and off.scale(500) == 1.0
+    c = PenaltyCurriculumConfig(initial_penalty_scale=0.3, exponent=0.997)
+    assert c.scale(0) == pytest.approx(0.3) and c.scale(1) == pytest.approx(0.3 ** 0.997)
+    values = [c.scale(i) for i in range(0, 3000, 100)]
+    assert all(a < b for a, b in zip(values, values[1:])) and values[-1] < 1.0
+    assert 0.89 < c.scale(811) < 0.91
+    with pytest.raises(ValueError, match=r"penalty_curriculum.initial_penalty_scale: must be in \(0, 1\]"):
+        PenaltyCurriculumConfig(initial_penalty_scale=0.0)

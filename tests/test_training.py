@@ -353,3 +353,15 @@ def test_speed_ratios_measure_achieved_fraction_of_the_command():
     assert ratios["tracking/planar_speed_ratio"] == pytest.approx(0.5)
     assert ratios["tracking/yaw_rate_ratio"] == pytest.approx(0.8)
     assert speed_ratios(torch.zeros(1, 1, 77), torch.zeros(1, 1, 221), "moral_plus") == {}
+
+
+def test_worker_applies_the_penalty_scale_of_the_request():
+    config = _tiny_config()
+    request = dataclasses.replace(_request(config, steps=6), penalty_scale=0.4)
+    result = RolloutWorker(WorkerSpec(config_to_dict(config), 0, 1, seed=2)).collect(request)
+    tracking = [REWARD_TERMS.index("lin_vel"), REWARD_TERMS.index("ang_vel")]
+    others = [i for i in range(len(REWARD_TERMS)) if i not in tracking]
+    expected = result.reward_terms[..., tracking].sum(-1) + 0.4 * result.reward_terms[..., others].sum(-1)
+    terminated = result.dones & ~result.timeouts
+    assert np.allclose(result.rewards, np.maximum(expected, 0) - 0.2 * terminated, atol=1e-6)
+    assert named_config("smoke").penalty_curriculum.scale(10) == 1.0  # off unless a config turns it on

@@ -22,6 +22,7 @@ from systems.reward_terms import RewardWeights
 from systems.variants import VARIANTS
 from systems.velocity_command_source import CommandRanges
 from training.curriculum import RobotCurriculumConfig, TerrainCurriculumConfig
+from training.curriculum.penalties import PenaltyCurriculumConfig
 from training.ppo import PPOConfig
 
 CONFIG_DIR = Path(__file__).parent / "configs"
@@ -136,6 +137,8 @@ class TrainConfig:
     rewards: RewardWeights = field(default_factory=RewardWeights)
     robot_curriculum: RobotCurriculumConfig = field(default_factory=RobotCurriculumConfig)
     terrain_curriculum: TerrainCurriculumConfig = field(default_factory=TerrainCurriculumConfig)
+    penalty_curriculum: PenaltyCurriculumConfig = field(default_factory=PenaltyCurriculumConfig)
+    """k_c on the penalty terms (off by default, the paper); see training/curriculum/penalties.py."""
 
 
 def load_config(path) -> TrainConfig:

@@ -163,7 +163,9 @@ class Runner:
         t0 = time.perf_counter()
         weights = {k: v.detach().cpu().numpy() for k, v in self.networks.state_dict().items()}
         snapshot = self.curriculum_snapshot()
-        requests = [RolloutRequest(self.iteration, self.steps, weights, snapshot) for _ in self.pool.specs]
+        penalty_scale = self.config.penalty_curriculum.scale(self.iteration)
+        requests = [RolloutRequest(self.iteration, self.steps, weights, snapshot, penalty_scale)
+                    for _ in self.pool.specs]
         results = self.pool.collect(requests, after_dispatch)
         t1 = time.perf_counter()
 
@@ -182,6 +184,7 @@ class Runner:
         stats = self.ppo.update()
         t2 = time.perf_counter()
         stats["policy/action_std"] = float(self.networks.actor.noise_std().mean())
+        stats["curriculum/penalty_scale"] = penalty_scale
 
         stats.update(self._curricula(results))
         stats.update(self._rollout_stats(results, cat))

@@ -46,6 +46,7 @@ class RolloutRequest:
     steps: int
     weights: dict  # networks.state_dict() as numpy arrays
     curriculum: dict  # {"robots": {robot: [(id, Morphology)]}, "terrains": {robot: {kind: [(id, config)]}}}
+    penalty_scale: float = 1.0  # k_c of the penalty curriculum (training/curriculum/penalties.py)
 
 
 @dataclass
@@ -159,9 +160,11 @@ class RolloutWorker:
                 world = slot.world
                 step = slot.step()
                 terminated = step.terminated and not step.failed
-                # The paper's total: the 13 weighted terms plus the one-off penalty on early termination.
+                # The paper's total: the 13 weighted terms (penalties times k_c) plus the one-off penalty
+                # on early termination.
                 reward = 0.0 if step.failed else float(total_reward(
-                    dict(zip(REWARD_TERMS, step.reward_terms[:, None])), np.array([terminated]), weights)[0])
+                    dict(zip(REWARD_TERMS, step.reward_terms[:, None])), np.array([terminated]), weights,
+                    request.penalty_scale)[0])
                 out["actor"][t, k], out["critic"][t, k], out["history"][t, k] = step.actor_observation, critic, history
                 out["actions"][t, k], out["rewards"][t, k], out["reward_terms"][t, k] = \
                     step.action, reward, step.reward_terms
