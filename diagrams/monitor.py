@@ -68,9 +68,12 @@ def run_monitored(sim, simulator, seconds: float, check_period: float = 0.05, st
     failure, failure_time = "", float("nan")
     min_h, max_tilt = np.inf, 0.0
     start = time.perf_counter()
-    t = t0
+    t, k = t0, 0
     while t < t0 + seconds - 1e-9:
-        t = min(t0 + seconds, t + check_period)
+        # t0 + k * period, not t + period: a sum of periods drifts off the grid (4.9999999 instead
+        # of 5), and a check meant for a command change would read the command before it.
+        k += 1
+        t = min(t0 + seconds, t0 + k * check_period)
         simulator.AdvanceTo(t)
         x = state_port.Eval(sim_context)
         if on_check is not None:

@@ -81,3 +81,28 @@ def test_every_subcommand_has_help_and_json():
     for command in ("robots", "simulate"):
         text = ppal(command, "--help").stdout
         assert "--json" in text
+
+
+def test_default_demo_loads_the_shipped_checkpoint(tmp_path, monkeypatch, capsys):
+    """The shipped-checkpoint path of `ppal simulate` with no arguments, whatever the repository ships:
+    a checkpoint put where the default rule looks is loaded, the demo commands run, and --json reports
+    per-phase tracking RMSE and falls."""
+    import diagrams.default_controller as default_controller
+    from diagrams.cli import main
+    from systems.checkpoint import save_checkpoint
+    from systems.networks import make_networks
+
+    shipped = tmp_path / "moral_plus" / "policy.pt"
+    shipped.parent.mkdir()
+    save_checkpoint(shipped, make_networks("moral_plus", 3), config={})
+    monkeypatch.setattr(default_controller, "shipped_checkpoint",
+                        lambda variant: tmp_path / variant / "policy.pt")
+    assert main(["simulate", "--seconds", "5.5", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["controller"] == f"moral_plus:{shipped}" and result["commands"] == "demo"
+    phases = result["tracking"]["phases"]
+    assert [p["name"] for p in phases] == ["stand", "forward", "lateral", "turn", "stop"]
+    # Checks every 0.05 s from 0.05 to 5.5 s; a phase owns [start, end).
+    assert [p["samples"] for p in phases] == [19, 80, 11, 0, 0]
+    assert result["falls"] == int(result["fell"])
+    assert phases[1]["rmse_v_x"] is not None and phases[3]["rmse_v_x"] is None and phases[3]["mean_velocity"] is None

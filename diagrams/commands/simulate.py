@@ -3,8 +3,8 @@
 With no arguments it runs the shipped MorAL+ controller (``checkpoints/moral_plus/policy.pt``)
 on A1 through the demo command sequence (stand, forward, lateral, turn, stop;
 diagrams/command_schedule.py) and reports tracking RMSE and falls. ``--standing``
-holds the nominal pose with the joint PD instead (what the default was before a
-controller was shipped, and still the fallback when none is).
+holds the nominal pose with the joint PD instead, which is also the fallback while
+no MorAL+ controller is shipped (it says so on stderr).
 """
 
 from __future__ import annotations
@@ -88,8 +88,9 @@ def choose_controller(args):
         return args.variant, args.checkpoint, None
     if shipped_checkpoint(DEFAULT_VARIANT).exists():
         return DEFAULT_VARIANT, None, None
-    return None, None, (f"ppal simulate: no shipped {shipped_checkpoint(DEFAULT_VARIANT)}: holding the nominal "
-                        "pose with the joint PD (give --variant to run untrained networks)")
+    return None, None, (f"ppal simulate: no shipped {shipped_checkpoint(DEFAULT_VARIANT)} (docs/training.md has the "
+                        "state of training; runs in progress are in checkpoints/in_progress/): holding the nominal "
+                        "pose with the joint PD. --checkpoint PATH runs a controller through the demo commands")
 
 
 def command_schedule_for(commands: str):
