@@ -11,8 +11,9 @@ What lands in the destination (``ppal export RUN_DIR``):
   *lineage*, which is followed back while the earlier run directory exists):
   iterations, samples, wall time, samples/s, settings, the machine, and the
   averages of the last iterations.
-- ``training_curve.png``: rewards, episode length, terminations, learning rate,
-  action std and estimator loss against samples, every stage of the lineage.
+- ``training_curve.png``: rewards, the fraction of the commanded motion achieved,
+  the penalty curriculum, episode length, terminations, learning rate, action std
+  and estimator loss against samples, every stage of the lineage.
 - ``README.md``: the summary in words, written from training.json.
 
 With ``--evaluate`` (:func:`evaluate_shipped`) the standard evaluations of
@@ -159,13 +160,16 @@ def plot_training_curve(stages: list[Stage], path: Path) -> Path:
 
     plt = _pyplot()
     panels = [("reward per step: tracking", ("reward/lin_vel", "reward/ang_vel")),
-              ("reward per step: total (clipped)", ("reward/total_per_step",)),
+              ("reward per step: total, as trained", ("reward/total_per_step",)),
+              ("fraction of the commanded motion achieved", ("tracking/planar_speed_ratio",
+                                                             "tracking/yaw_rate_ratio")),
+              ("penalty curriculum k_c", ("curriculum/penalty_scale",)),
               ("episode length (s)", ("episode/length_s",)),
               ("early-terminated fraction", ("episode/terminated_fraction",)),
               ("learning rate", ("policy/learning_rate",)),
               ("action std / estimator loss", ("policy/action_std", "loss/estimator"))]
-    fig, axes = plt.subplots(3, 2, figsize=(10, 8), sharex=True)
-    offset, boundaries = 0, []
+    fig, axes = plt.subplots(4, 2, figsize=(10, 10.5), sharex=True)
+    offset, boundaries, labelled = 0, [], set()
     for s in stages:
         n = s.samples_per_iteration
         for ax, (title, keys) in zip(axes.flat, panels):
@@ -178,7 +182,8 @@ def plot_training_curve(stages: list[Stage], path: Path) -> Path:
                     # mean over SMOOTHING iterations on top.
                     ax.plot(x / 1e6, y, color=colour, lw=0.5, alpha=0.3)
                     ax.plot(x / 1e6, _running_mean(y, SMOOTHING), color=colour, lw=1.2,
-                            label=key.split("/")[1] if s is stages[0] else None)
+                            label=None if key in labelled else key.split("/")[1])
+                    labelled.add(key)
             ax.set_title(title, fontsize=9)
         offset += len(s.metrics) * n
         boundaries.append(offset)
@@ -187,8 +192,8 @@ def plot_training_curve(stages: list[Stage], path: Path) -> Path:
             ax.axvline(b / 1e6, color="grey", ls="--", lw=0.8)
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=7)
-    axes.flat[4].set_yscale("log")
-    axes.flat[5].set_yscale("log")
+    axes.flat[6].set_yscale("log")
+    axes.flat[7].set_yscale("log")
     for ax in axes[-1]:
         ax.set_xlabel("samples (millions)")
     fig.suptitle(f"{stages[-1].config['env']['variant']}: " + " -> ".join(s.run_dir.name for s in stages), fontsize=10)
@@ -271,7 +276,7 @@ def write_readme(destination) -> Path:
     """README.md from training.json and whatever evaluation/<name>/results.json exist."""
     destination = Path(destination)
     summary = json.loads((destination / "training.json").read_text())
-    text = _readme(summary, destination) + "\n".join(_evaluation_section(destination))
+    text = _readme(summary, destination) + "\n" + "\n".join(_evaluation_section(destination))
     path = destination / "README.md"
     _atomic(path, lambda p: Path(p).write_text(text.rstrip() + "\n"))
     return path
@@ -281,10 +286,15 @@ def _readme(summary: dict, destination: Path) -> str:
     def hours(s):
         return f"{s / 3600:.1f} h"
 
-    lines = [f"# {summary['variant']}: shipped controller", "",
+    from diagrams.default_controller import shipped_checkpoint
+
+    shipped = (destination / "policy.pt").resolve() == shipped_checkpoint(summary["variant"]).resolve()
+    where = (f"`ppal simulate` and `ppal deploy` load it by default for variant {summary['variant']}" if shipped
+             else f"not loaded by default: `ppal export RUN_DIR` without `--to` ships a run to "
+                  f"`checkpoints/{summary['variant']}/`, where `ppal simulate` and `ppal deploy` look")
+    lines = [f"# {summary['variant']}: {'shipped' if shipped else 'exported'} controller", "",
              f"`policy.pt` is read by `ppal simulate`, `ppal deploy` and `ppal evaluate` "
-             f"(`--checkpoint {destination.as_posix()}/policy.pt`; `ppal simulate` and `ppal deploy` load it "
-             f"by default for variant {summary['variant']}).", "",
+             f"(`--checkpoint {destination.as_posix()}/policy.pt`); {where}.", "",
              "## How it was trained", "",
              f"{summary['total_samples'] / 1e6:.2f} M samples in {hours(summary['total_wall_seconds'])} of "
              f"training time, in {len(summary['stages'])} stage(s):", "",
