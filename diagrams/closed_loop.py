@@ -2,8 +2,8 @@
 
 ``make_closed_loop(...)`` wires the simulation Diagram (diagrams/simulation.py)
 to the controller Diagram (diagrams/controller.py) through the proprioception
-adapter, adds the velocity command source (random, seeded; or a scripted schedule), the heightmap sensor (H and Hn) and
-the privileged (critic) observation. Exported outputs: ``robot_state``,
+adapter, adds the velocity command source (random and seeded, or a scripted
+schedule), the heightmap sensor (H and Hn) and the privileged (critic) observation. Exported outputs: ``robot_state``,
 ``body_poses``, ``body_spatial_velocities``, ``joint_torques`` (12: the torques applied
 over the step that just ended - the torque controller's output, or with the plant PD the
 PD law at the current state, which is what the plant's implicit PD applied), ``velocity_command``, ``joint_position_command``, ``action``,

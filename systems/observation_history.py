@@ -27,6 +27,12 @@ from systems.variants import HISTORY_LENGTH, PROPRIO_OBS_SIZE
 NUM_JOINTS = 12
 
 
+OBS_ANGULAR_VELOCITY = slice(3, 6)
+"""Where omega_B sits in o^h (the layout of the module docstring)."""
+OBS_COMMAND = slice(42, 45)
+"""Where the velocity command sits in o^h."""
+
+
 def proprioceptive_observation(proprioception: np.ndarray, nominal_q: np.ndarray,
                                previous_q_des: np.ndarray, command: np.ndarray) -> np.ndarray:
     """o^h (45) from proprioception (31), q^n, q_des(t-1) and the velocity command."""

@@ -28,7 +28,6 @@ from __future__ import annotations
 import json
 import os
 import platform
-import re
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
@@ -36,6 +35,8 @@ from pathlib import Path
 import numpy as np
 import torch
 import yaml
+
+from training.runner import checkpoint_iteration, checkpoint_iterations
 
 SUMMARY_WINDOW = 20
 """Iterations averaged for the "final" metrics of a stage."""
@@ -63,11 +64,6 @@ class Stage:
         return int(runner["num_envs"]) * int(runner["steps_per_env"])
 
 
-def _checkpoint_iteration(path: Path) -> int | None:
-    match = re.fullmatch(r"model_(\d+)\.pt", path.name)
-    return int(match.group(1)) if match else None
-
-
 def _read_metrics(run_dir: Path, until: int) -> list[dict]:
     path = run_dir / "metrics.jsonl"
     if not path.is_file():
@@ -90,7 +86,7 @@ def lineage(run_dir: Path, iteration: int) -> list[Stage]:
         previous = None
         if init:
             path = Path(init)
-            i = _checkpoint_iteration(path)
+            i = checkpoint_iteration(path)
             parent = path.parent.parent
             if i is not None and path.parent.name == "checkpoints" and (parent / "config.yaml").is_file():
                 previous, iteration = parent, i
@@ -250,9 +246,9 @@ def _evaluation_section(destination: Path) -> list[str]:
         results = json.loads(path.read_text())
         c = results["config"]
         lines += [f"### {name}: `{results['protocol']}`", "",
-                  f"{c['segments']} segment(s) of {c['segment_seconds']:g} s per row, commands over "
+                  (f"{c['segments']} segment(s) of {c['segment_seconds']:g} s per row, commands over "
                   f"{100 * c['range_fraction']:g} % of the training ranges, resampled every "
-                  f"{c['resample_period']:g} s; report: [evaluation/{name}/report.md](evaluation/{name}/report.md)", "",
+                  f"{c['resample_period']:g} s; report: [evaluation/{name}/report.md](evaluation/{name}/report.md)"), "",
                   "| robot | " + ("terrain | payload kg | " if results["protocol"] == "tracking" else "")
                   + "SR* [95 % CI] | falls | v_x | v_y | v_θ | e_x | e_y | e_z |",
                   "|---|" + ("---|---|" if results["protocol"] == "tracking" else "") + "---|---|---|---|---|---|---|---|"]
@@ -266,9 +262,9 @@ def _evaluation_section(destination: Path) -> list[str]:
         lines.append("")
     if lines:
         lines = ["## Evaluation (`ppal export --evaluate`, training/export.py STANDARD_EVALUATIONS)", "",
-                 "RMSE of command minus base velocity (v_x, v_y m/s; v_θ rad/s) and of the velocity estimate "
+                 ("RMSE of command minus base velocity (v_x, v_y m/s; v_θ rad/s) and of the velocity estimate "
                  "(e_x, e_y, e_z m/s), over every sample of every segment; SR* and the success criterion are "
-                 "defined in docs/evaluation.md.", ""] + lines
+                 "defined in docs/evaluation.md."), ""] + lines
     return lines
 
 
@@ -293,13 +289,13 @@ def _readme(summary: dict, destination: Path) -> str:
              else f"not loaded by default: `ppal export RUN_DIR` without `--to` ships a run to "
                   f"`checkpoints/{summary['variant']}/`, where `ppal simulate` and `ppal deploy` look")
     lines = [f"# {summary['variant']}: {'shipped' if shipped else 'exported'} controller", "",
-             f"`policy.pt` is read by `ppal simulate`, `ppal deploy` and `ppal evaluate` "
-             f"(`--checkpoint {destination.as_posix()}/policy.pt`); {where}.", "",
+             (f"`policy.pt` is read by `ppal simulate`, `ppal deploy` and `ppal evaluate` "
+             f"(`--checkpoint {destination.as_posix()}/policy.pt`); {where}."), "",
              "## How it was trained", "",
-             f"{summary['total_samples'] / 1e6:.2f} M samples in {hours(summary['total_wall_seconds'])} of "
-             f"training time, in {len(summary['stages'])} stage(s):", "",
-             "| stage | config | iterations | samples | wall time | samples/s | envs x steps | workers | "
-             "lin_vel/step (last 20) | episode s | terminated |",
+             (f"{summary['total_samples'] / 1e6:.2f} M samples in {hours(summary['total_wall_seconds'])} of "
+             f"training time, in {len(summary['stages'])} stage(s):"), "",
+             ("| stage | config | iterations | samples | wall time | samples/s | envs x steps | workers | "
+             "lin_vel/step (last 20) | episode s | terminated |"),
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for i, s in enumerate(summary["stages"], 1):
         f, st = s["final"], s["settings"]
@@ -313,10 +309,10 @@ def _readme(summary: dict, destination: Path) -> str:
                      f"{num(f['reward/lin_vel'], '.4f')} | {num(f['episode/length_s'], '.1f')} | "
                      f"{num(f['episode/terminated_fraction'], '.2f')} |")
     m = summary["machine"]
-    lines += ["", f"Exported on {m['platform']}, {m['cpu_count']} CPU(s), GPU {m['gpu'] or 'none'}, drake {m['drake']}, "
-              f"torch {m['torch']}. The maximum lin_vel reward per step is 0.03 (weight 3 x dt 0.01).", "",
-              "Resolved settings of the last stage: `config.yaml`; every stage: `training.json`; curves: "
-              "`training_curve.png`. How to reproduce or extend it: docs/training.md.", ""]
+    lines += ["", (f"Exported on {m['platform']}, {m['cpu_count']} CPU(s), GPU {m['gpu'] or 'none'}, drake {m['drake']}, "
+              f"torch {m['torch']}. The maximum lin_vel reward per step is 0.03 (weight 3 x dt 0.01)."), "",
+              ("Resolved settings of the last stage: `config.yaml`; every stage: `training.json`; curves: "
+              "`training_curve.png`. How to reproduce or extend it: docs/training.md."), ""]
     return "\n".join(lines)
 
 
@@ -331,7 +327,7 @@ def export_run(run_dir, destination, iteration: int | None = None) -> dict:
     checkpoint_dir = run_dir / "checkpoints"
     if not (run_dir / "config.yaml").is_file():
         raise ValueError(f"run_dir: {run_dir} is not a training run directory (no config.yaml)")
-    available = sorted(i for i in (_checkpoint_iteration(p) for p in checkpoint_dir.glob("model_*.pt")) if i is not None)
+    available = checkpoint_iterations(checkpoint_dir, "model")
     if not available:
         raise ValueError(f"run_dir: no model_*.pt checkpoint in {checkpoint_dir}")
     if iteration is None:

@@ -30,6 +30,7 @@ uses the newest iteration whose two files both exist), the newest
 
 import json
 import math
+import re
 import time
 from pathlib import Path
 
@@ -42,7 +43,7 @@ from systems.checkpoint import atomic_torch_save, load_checkpoint, save_checkpoi
 from systems.networks import NetworkConfig, make_networks
 from systems.reward_terms import REWARD_TERMS
 from training.config import TrainConfig, config_to_dict, load_config, save_config
-from training.controller_policy import ControllerPolicy
+from training.controller_policy import CRITIC_VELOCITY, ControllerPolicy
 from training.curriculum import RobotCurriculum, TerrainCurriculum, TrackingScores
 from training.pool import make_pool
 from training.ppo import PPO
@@ -59,11 +60,13 @@ def speed_ratios(actor: torch.Tensor, critic: torch.Tensor, variant_name: str) -
     is at least MIN_RATIO_COMMAND; ``tracking/yaw_rate_ratio``: mean of omega_z c_omega / c_omega^2
     likewise. 0 for a robot that stands still, 1 for perfect tracking. The command and omega_B come from
     o^h in the actor observation, the true base velocity from the critic's."""
+    from systems.observation_history import OBS_ANGULAR_VELOCITY, OBS_COMMAND
     from systems.policy import actor_observation_layout
 
     o = actor_observation_layout(variant_name)["observation"].start
-    command, omega = actor[..., o + 42:o + 45].reshape(-1, 3), actor[..., o + 3:o + 6].reshape(-1, 3)
-    v = critic[..., 0:3].reshape(-1, 3)
+    command = actor[..., o + OBS_COMMAND.start:o + OBS_COMMAND.stop].reshape(-1, 3)
+    omega = actor[..., o + OBS_ANGULAR_VELOCITY.start:o + OBS_ANGULAR_VELOCITY.stop].reshape(-1, 3)
+    v = critic[..., CRITIC_VELOCITY].reshape(-1, 3)
     out = {}
     planar = command[:, :2].norm(dim=1)
     keep = planar >= MIN_RATIO_COMMAND
@@ -82,11 +85,23 @@ def _split(total: int, parts: int) -> list[int]:
     return [total // parts + (1 if i < total % parts else 0) for i in range(parts)]
 
 
+def checkpoint_iteration(path, prefix: str = "model") -> int | None:
+    """N of a checkpoint file named <prefix>_N.pt, else None (temporary files of atomic writes too)."""
+    match = re.fullmatch(rf"{prefix}_(\d+)\.pt", Path(path).name)
+    return int(match.group(1)) if match else None
+
+
+def checkpoint_iterations(directory, prefix: str) -> list[int]:
+    """Sorted N of the <prefix>_N.pt files in `directory`."""
+    found = (checkpoint_iteration(p, prefix) for p in Path(directory).glob(f"{prefix}_*.pt"))
+    return sorted(i for i in found if i is not None)
+
+
 def latest_checkpoint(run_dir) -> int | None:
     """The newest iteration with both a model and a state file in RUN_DIR/checkpoints."""
     directory = Path(run_dir) / "checkpoints"
-    iterations = sorted(int(p.stem.split("_")[1]) for p in directory.glob("state_*.pt")
-                        if (directory / f"model_{p.stem.split('_')[1]}.pt").exists())
+    models = set(checkpoint_iterations(directory, "model"))
+    iterations = [i for i in checkpoint_iterations(directory, "state") if i in models]
     return iterations[-1] if iterations else None
 
 
@@ -299,8 +314,7 @@ class Runner:
 
     def _prune(self) -> None:
         keep = self.config.runner.keep_checkpoints
-        iterations = sorted(int(p.stem.split("_")[1]) for p in self.checkpoint_dir.glob("state_*.pt"))
-        for i in iterations[:-keep]:
+        for i in checkpoint_iterations(self.checkpoint_dir, "state")[:-keep]:
             for prefix in ("model", "state"):
                 (self.checkpoint_dir / f"{prefix}_{i:06d}.pt").unlink(missing_ok=True)
 
