@@ -7,6 +7,15 @@ runs the joint PD implicitly at the physics rate. Collision geometry: the
 base box, thigh and shank capsules and the foot sphere ``{leg}_foot``
 (collision names end in ``_collision``; only ``*_foot_collision`` may touch
 the ground). Inertias are those of the simplified solids.
+
+Collision filtering: besides Drake's default (a body against its parent and
+children), the base never collides with the thighs. The thigh capsule starts
+at the HFE joint, which on the real robots sits outside the trunk behind the
+hip drive; the base box and the sampled link offsets (hip position and base
+width scaled together, HFE offset scaled apart) put that joint inside or
+against the box for about one sampled robot in six once HAA moves, a contact
+no real robot has. It used to end training episodes one step after reset.
+Every other pair (base-shank, leg-leg) stays a real self-collision.
 """
 
 from __future__ import annotations
@@ -153,5 +162,16 @@ def morphology_to_sdf(m: Morphology, pd_in_plant: bool = True) -> str:
     joints = "".join(_leg_joints(m, leg, i, pd_in_plant) for i, leg in enumerate(LEG_NAMES))
     return (
         "<?xml version='1.0'?><sdf version='1.9' xmlns:drake='http://drake.mit.edu'>"
-        f"<model name='{m.name}'>{base}{legs}{joints}</model></sdf>"
+        f"<model name='{m.name}'>{base}{legs}{joints}{_collision_filters()}</model></sdf>"
+    )
+
+
+def _collision_filters() -> str:
+    """Base against thighs excluded (see the module docstring); thighs still collide with each other."""
+    thighs = "".join(f"<drake:member>{leg}_thigh</drake:member>" for leg in LEG_NAMES)
+    return (
+        "<drake:collision_filter_group name='trunk'><drake:member>base</drake:member>"
+        "<drake:ignored_collision_filter_group>thighs</drake:ignored_collision_filter_group>"
+        "</drake:collision_filter_group>"
+        f"<drake:collision_filter_group name='thighs'>{thighs}</drake:collision_filter_group>"
     )
