@@ -99,6 +99,31 @@ def test_zero_step_never_counts_as_linear_time():
     assert s.totals(1) == pytest.approx((0.01, 0.0, 0.01, 0.01))
 
 
+def test_a_fall_forfeits_the_rest_of_the_episode():
+    """A robot that stands 0.2 s under a zero command and falls scores its 0.2 s against the 20 s
+    episode it lost (out of the band), not 0.15 of 0.2 s tracked (inside it)."""
+    dt = 0.01
+    literal, forfeiting = TrackingScores(), TrackingScores()
+    for t in range(20):
+        tracked = 1.0 if t < 15 else 0.0  # tipping over for the last 50 ms
+        lost = 19.8 if t == 19 else 0.0
+        literal.add(np.array([3]), [True], [NAN], [tracked], dt)
+        forfeiting.add(np.array([3]), [True], [NAN], [tracked], dt, forfeit=np.array([lost]))
+    assert literal.scores()[3][1] == pytest.approx(0.75)
+    assert forfeiting.totals(3) == pytest.approx((0.0, 0.0, 20.0, 0.15))
+    assert forfeiting.scores()[3][1] == pytest.approx(0.0075)
+    lo, hi = ParticleFilterConfig().band
+    assert lo <= literal.scores()[3][1] <= hi and not lo <= forfeiting.scores()[3][1] <= hi
+    # Under a linear command the lost time is linear time; a yaw-only step forfeits nothing.
+    s = TrackingScores()
+    s.add(np.array([4, 5]), [False, False], [1.0, NAN], [NAN, NAN], dt, forfeit=np.array([2.0, 3.0]))
+    assert s.totals(4) == pytest.approx((2.01, 0.01, 0.0, 0.0)) and s.totals(5) == (0.0, 0.0, 0.0, 0.0)
+    with pytest.raises(ValueError, match="forfeit: expected"):
+        s.add(np.array([4]), [False], [1.0], [NAN], dt, forfeit=np.array([-1.0]))
+    with pytest.raises(ValueError, match="falls_forfeit_episode: must be a bool"):
+        ParticleFilterConfig(falls_forfeit_episode=1)
+
+
 # ---------------------------------------------------------------------------- sampling range
 
 

@@ -85,8 +85,8 @@ def test_sampled_thigh_inside_the_trunk_is_not_a_self_collision():
     against the base box (already at the nominal pose; HAA swung in presses it deeper); only the
     filter keeps that from being a contact."""
     from pydrake.geometry import CollisionFilterDeclaration, GeometrySet
-    from pydrake.systems.framework import DiagramBuilder
     from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+    from pydrake.systems.framework import DiagramBuilder
 
     from models.sampling import identity_factors, morphology_from_factors
 

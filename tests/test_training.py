@@ -365,3 +365,32 @@ def test_worker_applies_the_penalty_scale_of_the_request():
     terminated = result.dones & ~result.timeouts
     assert np.allclose(result.rewards, np.maximum(expected, 0) - 0.2 * terminated, atol=1e-6)
     assert named_config("smoke").penalty_curriculum.scale(10) == 1.0  # off unless a config turns it on
+
+
+def test_episodes_say_what_ended_them_early():
+    """A robot whose front and hind thighs overlap at spawn (hips 2 cm apart) ends every episode in a
+    self-collision, and the worker's episode records say so; a clean robot's do not."""
+    from systems.contacts import ContactSummary
+    from training.env import TERMINATION_CAUSES, termination_cause
+
+    assert termination_cause(ContactSummary(frozenset(), 1, 0)) == "non_foot_ground"
+    assert termination_cause(ContactSummary(frozenset(), 1, 2)) == "self_collision"
+    assert termination_cause(ContactSummary(frozenset(), 0, 0)) == ""
+    assert set(TERMINATION_CAUSES) == {"self_collision", "non_foot_ground"}
+
+    a1 = reference_robot("a1")
+    overlapping = dataclasses.replace(a1, hip_position=[0.01, a1.hip_position[1], 0.0])
+    config = _tiny_config()
+    request = _request(config, steps=6)
+    request.curriculum["robots"]["a1"] = [(0, overlapping)]
+    result = RolloutWorker(WorkerSpec(config_to_dict(config), 0, 1, seed=2)).collect(request)
+    assert result.episodes and all(e["terminated"] and e["termination_cause"] == "self_collision"
+                                   for e in result.episodes)
+    # Each of those terminations forfeits the rest of its 0.1 s episode for the curricula's scores.
+    terminated = result.dones & ~result.timeouts
+    lengths = [e["length"] for e in result.episodes]
+    np.testing.assert_allclose(result.forfeit_s[terminated], [(10 - n) * 0.01 for n in lengths])
+    assert np.all(result.forfeit_s[~terminated] == 0)
+    clean = RolloutWorker(WorkerSpec(config_to_dict(config), 0, 1, seed=2)).collect(_request(config, steps=25))
+    assert clean.episodes and all(e["termination_cause"] == "" for e in clean.episodes)
+    assert np.all(clean.forfeit_s == 0)

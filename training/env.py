@@ -26,6 +26,7 @@ from pydrake.systems.analysis import Simulator
 
 from diagrams.controller import set_controller_weights
 from diagrams.training_loop import make_training_loop
+from systems.contacts import ContactSummary, summarize_contacts
 from systems.proprioception import quaternion_to_rotation
 from systems.reward_terms import REWARD_TERMS
 
@@ -53,6 +54,19 @@ class StepOutcome:
     command: np.ndarray
     base_lin_vel: np.ndarray  # base frame
     base_yaw_rate: float
+    termination_cause: str = ""  # on early termination: TERMINATION_CAUSES[...], else ""
+
+
+TERMINATION_CAUSES = ("self_collision", "non_foot_ground")
+"""Why an episode terminated early, as logged per episode (``episode/terminated_by/<cause>``)."""
+
+
+def termination_cause(summary: ContactSummary) -> str:
+    """The logged cause of an early termination; a self-collision wins when both happen at once
+    (it is the one that points at the model rather than the policy)."""
+    if summary.self_collision:
+        return "self_collision"
+    return "non_foot_ground" if summary.non_foot_ground else ""
 
 
 class EnvSlot:
@@ -137,6 +151,7 @@ class EnvSlot:
                                np.zeros(3), 0.0)
         R_WB = quaternion_to_rotation(x[0:4])
         terminated = bool(self._ports["termination"].Eval(context)[0] > 0.5)
+        cause = self._termination_cause(context) if terminated else ""
         return StepOutcome(
             actor_observation=actor_observation, action=action,
             reward_terms=self._ports["reward_terms"].Eval(context).copy(),
@@ -144,4 +159,12 @@ class EnvSlot:
             timed_out=(not terminated) and self.episode_steps >= self.max_episode_steps,
             failed=False, command=command,
             base_lin_vel=R_WB.T @ x[22:25],
-            base_yaw_rate=float((R_WB.T @ x[19:22])[2]))
+            base_yaw_rate=float((R_WB.T @ x[19:22])[2]),
+            termination_cause=cause)
+
+    def _termination_cause(self, context) -> str:
+        # Only on the terminating step: the contact results are cached (the reward read them).
+        sim = self.loop.closed_loop.sim
+        plant_context = sim.plant.GetMyContextFromRoot(context)
+        return termination_cause(summarize_contacts(
+            sim.plant.get_contact_results_output_port().Eval(plant_context), sim.indices))

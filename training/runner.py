@@ -45,6 +45,7 @@ from systems.reward_terms import REWARD_TERMS
 from training.config import TrainConfig, config_to_dict, load_config, save_config
 from training.controller_policy import CRITIC_VELOCITY, ControllerPolicy
 from training.curriculum import RobotCurriculum, TerrainCurriculum, TrackingScores
+from training.env import TERMINATION_CAUSES
 from training.pool import make_pool
 from training.ppo import PPO
 from training.worker import RolloutRequest, WorkerSpec
@@ -212,9 +213,12 @@ class Runner:
         return stats
 
     def _curricula(self, results) -> dict:
+        robot_pf, terrain_pf = self.config.robot_curriculum.particle_filter, self.config.terrain_curriculum.particle_filter
         for r in results:
-            for scores, ids in ((self.robot_scores, r.robot_ids), (self.terrain_scores, r.terrain_ids)):
-                scores.add(ids.ravel(), r.is_zero.ravel(), r.nu_lin.ravel(), r.nu_zero.ravel(), self.dt)
+            for scores, ids, pf in ((self.robot_scores, r.robot_ids, robot_pf),
+                                    (self.terrain_scores, r.terrain_ids, terrain_pf)):
+                forfeit = r.forfeit_s.ravel() if pf.falls_forfeit_episode else None
+                scores.add(ids.ravel(), r.is_zero.ravel(), r.nu_lin.ravel(), r.nu_zero.ravel(), self.dt, forfeit)
         self.seconds_since_curriculum_update += self.steps * self.dt
         out = {}
         period = self.config.robot_curriculum.particle_filter.update_period_s
@@ -251,6 +255,11 @@ class Runner:
             out["episode/return"] = float(np.mean([e["return"] for e in episodes]))
             out["episode/terminated_fraction"] = float(np.mean([e["terminated"] for e in episodes]))
             out["episode/timed_out_fraction"] = float(np.mean([e["timed_out"] for e in episodes]))
+            # Fractions of ended episodes by what ended them early: a model artefact (a sampled robot
+            # touching itself at spawn) shows up here instead of hiding in the terminated fraction.
+            for cause in TERMINATION_CAUSES:
+                out[f"episode/terminated_by/{cause}"] = float(np.mean(
+                    [e.get("termination_cause") == cause for e in episodes]))
         out["sim/failures"] = sum(r.stats["sim_failures"] for r in results)
         out["sim/builds"] = sum(r.stats["builds"] for r in results)
         worker_seconds = [r.stats["seconds"] for r in results]

@@ -70,6 +70,7 @@ class RolloutResult:
     is_zero: np.ndarray
     nu_lin: np.ndarray
     nu_zero: np.ndarray
+    forfeit_s: np.ndarray  # (T, K) episode seconds an early termination at that step cut off, else 0
     episodes: list = field(default_factory=list)  # finished episodes: dicts
     stats: dict = field(default_factory=dict)
 
@@ -148,6 +149,7 @@ class RolloutWorker:
             "dones": np.zeros((T, K), bool), "timeouts": np.zeros((T, K), bool),
             "robot_ids": np.zeros((T, K), np.int64), "terrain_ids": np.zeros((T, K), np.int64),
             "is_zero": np.zeros((T, K), bool), "nu_lin": np.zeros((T, K)), "nu_zero": np.zeros((T, K)),
+            "forfeit_s": np.zeros((T, K)),
         }
         timeout_index, timeout_critic, episodes = [], [], []
         command, base_velocity = np.zeros((T, K, 3)), np.zeros((T, K, 3))
@@ -178,6 +180,8 @@ class RolloutWorker:
                 episode["terms"] += step.reward_terms
                 done = step.terminated or step.timed_out
                 out["dones"][t, k], out["timeouts"][t, k] = done, step.timed_out
+                if terminated:  # the rest of the episode the robot did not get to track (TrackingScores.add)
+                    out["forfeit_s"][t, k] = max(slot.max_episode_steps - slot.episode_steps, 0) * slot.dt
                 if done:
                     if step.timed_out:
                         timeout_index.append((t, k))
@@ -186,6 +190,7 @@ class RolloutWorker:
                                      "length": episode["length"], "return": episode["return"],
                                      "terms": dict(zip(REWARD_TERMS, episode["terms"].tolist())),
                                      "terminated": bool(terminated), "failed": bool(step.failed),
+                                     "termination_cause": step.termination_cause if terminated else "",
                                      "timed_out": bool(step.timed_out)})
                     self._start_episode(k, request.curriculum)
                 else:

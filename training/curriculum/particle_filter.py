@@ -50,6 +50,13 @@ class ParticleFilterConfig:
     the nearest neighbour, above 1 goes past it."""
     walk_jitter: float = 0.05
     """Std of a Gaussian step (fraction of each range) when no distinct neighbour exists (all copies)."""
+    falls_forfeit_episode: bool = True
+    """Score the rest of an episode that ended early (a fall, a self-collision) as command time not
+    tracked (TrackingScores.add's ``forfeit``). The paper's Tr counts only the time a command was
+    active and is silent on falls; read literally, a configuration the policy falls on within
+    0.2 s of every spawn lands inside the band and one it stands on for 20 s above it, so the
+    filter breeds the former (seen in training: every particle of a robot collapsing the same
+    leg within 0.3 s). False is the literal reading."""
     max_admission_tries: int = 10
     """Walk or fresh candidates tried per slot when an admission test rejects them; after that the
     slot keeps its resampled particle."""
@@ -73,6 +80,8 @@ class ParticleFilterConfig:
         _check_number("update_period_s", self.update_period_s, 0.0, math.inf, lo_open=True)
         _check_number("walk_reach", self.walk_reach, 0.0, 10.0, lo_open=True)
         _check_number("walk_jitter", self.walk_jitter, 0.0, 1.0, lo_open=True)
+        if not isinstance(self.falls_forfeit_episode, (bool, np.bool_)):
+            raise ValueError(f"falls_forfeit_episode: must be a bool, got {self.falls_forfeit_episode!r}")
         _check_int("max_admission_tries", self.max_admission_tries, 1, 10000)
 
     def count(self, fraction: float) -> int:

@@ -77,10 +77,18 @@ class TrackingScores:
     def __init__(self):
         self._totals: dict[int, np.ndarray] = {}
 
-    def add(self, config_ids, is_zero, nu_lin, nu_zero, dt: float) -> None:
+    def add(self, config_ids, is_zero, nu_lin, nu_zero, dt: float, forfeit=None) -> None:
         """Add one step of N envs (dt seconds each).
 
         NaN indicators add no time: tracking_indicators' "no such command", or a step the caller voids.
+
+        ``forfeit`` (N,), optional: seconds of episode an early termination at this step cut off
+        (0 elsewhere). They count as time under the step's command kind that was *not* tracked:
+        a fall is the worst tracking there is. Without it a robot that falls 0.2 s after every
+        spawn scores the fraction of those 0.2 s it stood (Tr_zero about 0.5, inside the band
+        [0.45, 0.95]) while a robot that stands for 20 s scores 1.0 (above the band): the filter
+        then keeps exactly the configurations the policy falls on. A step under a yaw-only command
+        (both indicators NaN) forfeits nothing.
         """
         ids = np.asarray(config_ids)
         if ids.ndim != 1 or not (np.issubdtype(ids.dtype, np.integer) or ids.size == 0):
@@ -102,10 +110,13 @@ class TrackingScores:
         for name, a, mask in (("nu_lin", lin, lin_mask), ("nu_zero", nz, zero_mask)):
             if np.any((a[mask] < 0) | (a[mask] > 1)):
                 raise ValueError(f"{name}: indicator values must be in [0, 1]")
+        lost = np.zeros(n) if forfeit is None else np.asarray(forfeit, dtype=float)
+        if lost.shape != (n,) or not np.all(np.isfinite(lost)) or np.any(lost < 0):
+            raise ValueError(f"forfeit: expected ({n},) finite seconds >= 0, got {np.shape(forfeit)} {forfeit!r}")
         contrib = np.zeros((n, 4))
-        contrib[:, self._LIN_T] = lin_mask * dt
+        contrib[:, self._LIN_T] = lin_mask * (dt + lost)
         contrib[:, self._LIN_OK] = np.where(lin_mask, lin, 0.0) * dt
-        contrib[:, self._ZERO_T] = zero_mask * dt
+        contrib[:, self._ZERO_T] = zero_mask * (dt + lost)
         contrib[:, self._ZERO_OK] = np.where(zero_mask, nz, 0.0) * dt
         unique, inverse = np.unique(ids, return_inverse=True)
         sums = np.zeros((unique.size, 4))
