@@ -1,12 +1,14 @@
-# Stage 5 of the MorAL+ flat-ground controller (issue 8): stage 4's networks (iteration 119), with falls
-# forfeiting the rest of their episode in the curricula's tracking scores
-# (ParticleFilterConfig.falls_forfeit_episode, on by default from now on).
+# Stage 5 of the MorAL+ flat-ground controller (issue 8): stage 3's networks (iteration 339) again, with
+# stage 4's base/thigh collision filter and action std 0.4, and falls forfeiting the rest of their
+# episode in the curricula's tracking scores (ParticleFilterConfig.falls_forfeit_episode, on by default
+# from now on).
 # Why: in stage 4 the robot filter bred configurations the policy falls on within 0.3 s (their Tr_zero,
 # counted over the 0.3 s they lived, fell inside the band; robots it stands on for 20 s score 1.0,
 # above it), and from iteration ~90 most episodes lasted about 1 s (checkpoints/in_progress/
-# moral_plus_flat_4/README.md). Everything else is stage 4's (action std 0.4, 96 x 64 samples per
-# iteration, starting learning rate 1e-4); the penalty curriculum resumes at k_c 0.6, where stage 4
-# stopped, and reaches 0.9 after ~470 iterations.
+# moral_plus_flat_4/README.md). Stage 4's networks came out of that worse: started from them with the
+# fixed scores on fresh configurations, 45 iterations averaged 0.3-0.6 s episodes, so this stage goes
+# back to stage 3's. Everything else is stage 4's (96 x 64 samples per iteration, starting learning
+# rate 1e-4); the penalty curriculum starts at k_c 0.6 and reaches 0.9 after ~470 iterations.
 name: moral_plus_flat_5
 env:
   variant: moral_plus
@@ -16,7 +18,7 @@ runner:
   steps_per_env: 64
   workers: 2
   action_std: 0.4
-  init_checkpoint: checkpoints/in_progress/moral_plus_flat_4/checkpoints/model_000119.pt
+  init_checkpoint: checkpoints/in_progress/moral_plus_flat_3/checkpoints/model_000339.pt
   checkpoint_every: 10
   keep_checkpoints: 3
   iterations: 3000
