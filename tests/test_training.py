@@ -222,6 +222,7 @@ def test_smoke_training_checkpoints_and_resumes(tmp_path, capsys):
     assert [m["iteration"] for m in metrics] == [1, 2, 3, 4]
     assert all(np.isfinite(m["loss/value"]) and m["perf/samples_per_s"] > 0 for m in metrics)
     assert all(f"reward/{t}" in metrics[-1] for t in REWARD_TERMS)
+    assert all(np.isfinite(m["reward/alive_return"]) for m in metrics)
     assert sorted(p.name for p in (run_dir / "checkpoints").glob("model_*.pt")) == [
         "model_000002.pt", "model_000003.pt", "model_000004.pt"]  # keep_checkpoints: 3
     assert any((run_dir / "tensorboard").iterdir())
@@ -394,3 +395,21 @@ def test_episodes_say_what_ended_them_early():
     clean = RolloutWorker(WorkerSpec(config_to_dict(config), 0, 1, seed=2)).collect(_request(config, steps=25))
     assert clean.episodes and all(e["termination_cause"] == "" for e in clean.episodes)
     assert np.all(clean.forfeit_s == 0)
+
+
+def test_alive_return_and_the_falling_pays_event(tmp_path):
+    from training.runner import alive_return
+
+    assert alive_return(0.003, 0.99) == pytest.approx(0.3)
+    assert alive_return(-0.004, 0.997) == pytest.approx(-4 / 3)
+    config = _tiny_config()
+    messages = []
+    with Runner(config, tmp_path / "run", log=messages.append) as runner:
+        runner._warn_if_falling_pays({"reward/alive_return": -0.1})  # above the -0.2 penalty
+        runner._warn_if_falling_pays({"reward/alive_return": -1.5})
+        runner._warn_if_falling_pays({"reward/alive_return": -1.4})  # still below: warned once
+        runner._warn_if_falling_pays({"reward/alive_return": 0.5})
+        runner._warn_if_falling_pays({"reward/alive_return": -0.3})  # below again: warned again
+    events = [json.loads(line)["message"] for line in (tmp_path / "run" / "events.jsonl").read_text().splitlines()]
+    assert len(events) == 2 and all("falling pays" in e for e in events)
+    assert "-1.500" in events[0] and "-0.2" in events[0]

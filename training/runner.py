@@ -86,6 +86,19 @@ def _split(total: int, parts: int) -> list[int]:
     return [total // parts + (1 if i < total % parts else 0) for i in range(parts)]
 
 
+def alive_return(reward_per_step: float, gamma: float) -> float:
+    """The discounted return of staying alive forever at `reward_per_step`: r / (1 - gamma).
+
+    Compared with the one-off termination penalty (-0.2): when it is lower, ending the episode early
+    is the better deal for the policy. That happens with the per-step reward unclipped
+    (``rewards.only_positive_rewards: false``) once the penalties outweigh the tracking terms; the
+    exploration noise alone costs action smoothness, joint acceleration and foot slip. Seen in
+    training: with action std 0.4 and k_c 0.6, -0.004 per step (alive return -1.5) and 80-90 % of
+    episodes ending in a fall within 50 iterations.
+    """
+    return float(reward_per_step) / (1.0 - float(gamma)) if gamma < 1 else math.copysign(math.inf, reward_per_step)
+
+
 def checkpoint_iteration(path, prefix: str = "model") -> int | None:
     """N of a checkpoint file named <prefix>_N.pt, else None (temporary files of atomic writes too)."""
     match = re.fullmatch(rf"{prefix}_(\d+)\.pt", Path(path).name)
@@ -110,6 +123,7 @@ class Runner:
     def __init__(self, config: TrainConfig, run_dir, resume: bool = False, log=print):
         self.run_dir = Path(run_dir)
         self.log = log
+        self._falling_pays = False  # warned (events.jsonl) when staying alive became worth less than a fall
         self.checkpoint_dir = self.run_dir / "checkpoints"
         self.checkpoint_dir.mkdir(parents=True, exist_ok=True)
         self.config = config
@@ -247,6 +261,13 @@ class Runner:
         terms = cat("reward_terms").double().mean(dim=(0, 1))
         out = {f"reward/{name}": float(v) for name, v in zip(REWARD_TERMS, terms)}
         out["reward/total_per_step"] = float(cat("rewards").double().mean())
+        # What staying alive is worth at this iteration's rewards: the per-step reward of the steps
+        # that did not end an episode early, summed over the discount horizon. Below the one-off
+        # termination penalty, an early fall pays (see alive_return).
+        early = cat("dones") & ~cat("timeouts")
+        alive = cat("rewards")[~early]
+        out["reward/alive_return"] = alive_return(float(alive.double().mean()) if alive.numel() else 0.0,
+                                                  self.config.ppo.gamma)
         out.update(speed_ratios(cat("actor").double(), cat("critic").double(), self.config.env.variant))
         episodes = [e for r in results for e in r.episodes]
         out["episode/count"] = len(episodes)
@@ -267,6 +288,17 @@ class Runner:
         return out
 
     # --- the loop -----------------------------------------------------------------------------
+    def _warn_if_falling_pays(self, stats: dict) -> None:
+        termination = self.config.rewards.termination
+        pays = stats["reward/alive_return"] < termination
+        if pays and not self._falling_pays:
+            self._event(f"staying alive is worth {stats['reward/alive_return']:.3f} (per-step reward "
+                        f"{stats['reward/alive_return'] * (1 - self.config.ppo.gamma):.4f} / (1 - gamma)), less "
+                        f"than the termination penalty {termination:g}: falling pays. Lower the penalty "
+                        "curriculum's k_c or the action std, or clip the per-step reward "
+                        "(rewards.only_positive_rewards)")
+        self._falling_pays = pays
+
     def train(self, iterations: int | None = None, after_dispatch=None) -> dict:
         """Run up to `iterations` (default: runner.iterations) in total; returns the final summary."""
         target = self.config.runner.iterations if iterations is None else int(iterations)
@@ -279,6 +311,7 @@ class Runner:
             while self.iteration < target:
                 stats = self.iterate(after_dispatch)
                 self._write_metrics(stats)
+                self._warn_if_falling_pays(stats)
                 if self.iteration % self.config.runner.checkpoint_every == 0 or self.iteration == target:
                     self.save()
                 if progress is not None:

@@ -8,7 +8,12 @@
 # moral_plus_flat_4/README.md). Stage 4's networks came out of that worse: started from them with the
 # fixed scores on fresh configurations, 45 iterations averaged 0.3-0.6 s episodes, so this stage goes
 # back to stage 3's. Everything else is stage 4's (96 x 64 samples per iteration, starting learning
-# rate 1e-4); the penalty curriculum starts at k_c 0.6 and reaches 0.9 after ~470 iterations.
+# rate 1e-4) except the penalty curriculum:
+# k_c starts at 0.25 and grows slowly (exponent 0.999: 0.43 after 500 iterations). Why: with std 0.4
+# the exploration noise itself costs (action smoothness, joint acceleration, foot slip); per step the
+# tracking terms earned 0.013 and the penalties cost 0.028 x k_c, so from k_c 0.47 on every step alive
+# was a loss and falling (-0.2 once) paid: a first try at k_c 0.6 had 80-90 % of episodes end in a
+# fall within 50 iterations. At 0.25 a step alive nets about +0.006.
 name: moral_plus_flat_5
 env:
   variant: moral_plus
@@ -28,5 +33,5 @@ ppo:
   num_mini_batches: 4
   learning_rate: 1.0e-4
 penalty_curriculum:
-  initial_penalty_scale: 0.6
-  exponent: 0.997
+  initial_penalty_scale: 0.25
+  exponent: 0.999
