@@ -68,7 +68,8 @@ class TrackingScores:
     """Seconds under linear / zero commands and seconds tracked, accumulated per configuration id.
 
     Tr_lin = seconds with nu_lin = 1 / seconds under a linear command; Tr_zero likewise for zero
-    commands (the paper's Tr_i^cmd = sum_t nu(t) / T_i^tot, with time weights dt).
+    commands (the paper's Tr_i^cmd = sum_t nu(t) / T_i^tot, with time weights dt). Seconds an
+    early termination cut off count in the denominator when the caller passes them (``forfeit``).
     """
 
     # Column layout of the per-id totals.
