@@ -161,7 +161,8 @@ def plot_training_curve(stages: list[Stage], path: Path) -> Path:
                                                              "tracking/yaw_rate_ratio")),
               ("penalty curriculum k_c", ("curriculum/penalty_scale",)),
               ("episode length (s)", ("episode/length_s",)),
-              ("early-terminated fraction", ("episode/terminated_fraction",)),
+              ("early-terminated fraction (all; by self-collision)",
+               ("episode/terminated_fraction", "episode/terminated_by/self_collision")),
               ("learning rate", ("policy/learning_rate",)),
               ("action std / estimator loss", ("policy/action_std", "loss/estimator"))]
     fig, axes = plt.subplots(4, 2, figsize=(10, 10.5), sharex=True)
@@ -178,7 +179,7 @@ def plot_training_curve(stages: list[Stage], path: Path) -> Path:
                     # mean over SMOOTHING iterations on top.
                     ax.plot(x / 1e6, y, color=colour, lw=0.5, alpha=0.3)
                     ax.plot(x / 1e6, _running_mean(y, SMOOTHING), color=colour, lw=1.2,
-                            label=None if key in labelled else key.split("/")[1])
+                            label=None if key in labelled else key.split("/")[-1])
                     labelled.add(key)
             ax.set_title(title, fontsize=9)
         offset += len(s.metrics) * n
