@@ -69,11 +69,11 @@ def test_admitted_samples_reproducible_and_counted():
 
 
 def test_admission_counts_rejections():
-    # Legs down to 10 % of their length put the base on the ground: those draws are
-    # rejected and counted, never returned.
+    # Links scaled by 0.1-1.9 make robots whose base sinks, that tip over or whose legs collide
+    # (seed 0: draws 6, 8 and 10): those draws are rejected and counted, never returned.
     wild = MorphologySamplingConfig(link_length=0.9)
-    samples, rejected = admitted_samples("a1", n=6, seed=0, config=wild)
-    assert len(samples) == 6 and rejected >= 2
+    samples, rejected = admitted_samples("a1", n=9, seed=0, config=wild)
+    assert len(samples) == 9 and rejected >= 2
     assert all(not stand_test(m).fell for m in samples)
 
 

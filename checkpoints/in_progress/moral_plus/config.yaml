@@ -1,4 +1,4 @@
-name: moral_plus_flat_3
+name: moral_plus_flat_5
 env:
   variant: moral_plus
   robots: [a1, aliengo, anymal_b, anymal_c]
@@ -48,11 +48,11 @@ runner:
   seed: 0
   checkpoint_every: 10
   keep_checkpoints: 3
-  action_std: 0.25
+  action_std: 0.4
   learn_action_std: false
   worker_timeout_s: 900.0
   max_worker_restarts: 20
-  init_checkpoint: checkpoints/in_progress/moral_plus_flat_2/checkpoints/model_000156.pt
+  init_checkpoint: checkpoints/in_progress/moral_plus_flat_3/checkpoints/model_000339.pt
   tensorboard: true
   progress: true
 rewards:
@@ -83,6 +83,7 @@ robot_curriculum:
     update_period_s: 20.0
     walk_reach: 1.5
     walk_jitter: 0.05
+    falls_forfeit_episode: true
     max_admission_tries: 10
   sampling:
     hip_position: 0.15
@@ -104,6 +105,7 @@ terrain_curriculum:
     update_period_s: 20.0
     walk_reach: 1.5
     walk_jitter: 0.05
+    falls_forfeit_episode: true
     max_admission_tries: 10
   sampling_range:
     initial: 0.1
@@ -113,5 +115,5 @@ terrain_curriculum:
     high: 0.7
     low: 0.55
 penalty_curriculum:
-  initial_penalty_scale: 0.3
-  exponent: 0.997
+  initial_penalty_scale: 0.25
+  exponent: 0.999
