@@ -342,7 +342,7 @@ def test_stored_observations_are_what_the_controller_saw():
 
 def test_speed_ratios_measure_achieved_fraction_of_the_command():
     from systems.policy import actor_observation_layout
-    from training.runner import speed_ratios
+    from training.metrics import speed_ratios
 
     o = actor_observation_layout("moral_plus")["observation"].start
     actor, critic = torch.zeros(3, 2, 77), torch.zeros(3, 2, 221)
@@ -398,7 +398,7 @@ def test_episodes_say_what_ended_them_early():
 
 
 def test_alive_return_and_the_falling_pays_event(tmp_path):
-    from training.runner import alive_return
+    from training.metrics import alive_return
 
     assert alive_return(0.003, 0.99) == pytest.approx(0.3)
     assert alive_return(-0.004, 0.997) == pytest.approx(-4 / 3)

@@ -43,60 +43,19 @@ from systems.checkpoint import atomic_torch_save, load_checkpoint, save_checkpoi
 from systems.networks import NetworkConfig, make_networks
 from systems.reward_terms import REWARD_TERMS
 from training.config import TrainConfig, config_to_dict, load_config, save_config
-from training.controller_policy import CRITIC_VELOCITY, ControllerPolicy
+from training.controller_policy import ControllerPolicy
 from training.curriculum import RobotCurriculum, TerrainCurriculum, TrackingScores
 from training.env import TERMINATION_CAUSES
+from training.metrics import alive_return, speed_ratios
 from training.pool import make_pool
 from training.ppo import PPO
 from training.worker import RolloutRequest, WorkerSpec
-
-MIN_RATIO_COMMAND = 0.1
-"""Commands (m/s or rad/s) below this are left out of the speed ratios: their ratio is noise."""
-
-
-def speed_ratios(actor: torch.Tensor, critic: torch.Tensor, variant_name: str) -> dict:
-    """How much of the commanded motion the robots achieve, unconfounded by which commands were drawn.
-
-    ``tracking/planar_speed_ratio``: mean of (v_xy . c_xy) / |c_xy|^2 over steps whose planar command
-    is at least MIN_RATIO_COMMAND; ``tracking/yaw_rate_ratio``: mean of omega_z c_omega / c_omega^2
-    likewise. 0 for a robot that stands still, 1 for perfect tracking. The command and omega_B come from
-    o^h in the actor observation, the true base velocity from the critic's."""
-    from systems.observation_history import OBS_ANGULAR_VELOCITY, OBS_COMMAND
-    from systems.policy import actor_observation_layout
-
-    o = actor_observation_layout(variant_name)["observation"].start
-    command = actor[..., o + OBS_COMMAND.start:o + OBS_COMMAND.stop].reshape(-1, 3)
-    omega = actor[..., o + OBS_ANGULAR_VELOCITY.start:o + OBS_ANGULAR_VELOCITY.stop].reshape(-1, 3)
-    v = critic[..., CRITIC_VELOCITY].reshape(-1, 3)
-    out = {}
-    planar = command[:, :2].norm(dim=1)
-    keep = planar >= MIN_RATIO_COMMAND
-    if keep.any():
-        out["tracking/planar_speed_ratio"] = float(
-            ((v[keep, :2] * command[keep, :2]).sum(1) / planar[keep] ** 2).mean())
-    keep = command[:, 2].abs() >= MIN_RATIO_COMMAND
-    if keep.any():
-        out["tracking/yaw_rate_ratio"] = float((omega[keep, 2] / command[keep, 2]).mean())
-    return out
 
 HISTORY_SIZE = 270
 
 
 def _split(total: int, parts: int) -> list[int]:
     return [total // parts + (1 if i < total % parts else 0) for i in range(parts)]
-
-
-def alive_return(reward_per_step: float, gamma: float) -> float:
-    """The discounted return of staying alive forever at `reward_per_step`: r / (1 - gamma).
-
-    Compared with the one-off termination penalty (-0.2): when it is lower, ending the episode early
-    is the better deal for the policy. That happens with the per-step reward unclipped
-    (``rewards.only_positive_rewards: false``) once the penalties outweigh the tracking terms; the
-    exploration noise alone costs action smoothness, joint acceleration and foot slip. Seen in
-    training: with action std 0.4 and k_c 0.6, -0.004 per step (alive return -1.5) and 80-90 % of
-    episodes ending in a fall within 50 iterations.
-    """
-    return float(reward_per_step) / (1.0 - float(gamma)) if gamma < 1 else math.copysign(math.inf, reward_per_step)
 
 
 def checkpoint_iteration(path, prefix: str = "model") -> int | None:
@@ -260,12 +219,13 @@ class Runner:
     def _rollout_stats(self, results, cat) -> dict:
         terms = cat("reward_terms").double().mean(dim=(0, 1))
         out = {f"reward/{name}": float(v) for name, v in zip(REWARD_TERMS, terms)}
-        out["reward/total_per_step"] = float(cat("rewards").double().mean())
+        rewards = cat("rewards")
+        out["reward/total_per_step"] = float(rewards.double().mean())
         # What staying alive is worth at this iteration's rewards: the per-step reward of the steps
         # that did not end an episode early, summed over the discount horizon. Below the one-off
         # termination penalty, an early fall pays (see alive_return).
         early = cat("dones") & ~cat("timeouts")
-        alive = cat("rewards")[~early]
+        alive = rewards[~early]
         out["reward/alive_return"] = alive_return(float(alive.double().mean()) if alive.numel() else 0.0,
                                                   self.config.ppo.gamma)
         out.update(speed_ratios(cat("actor").double(), cat("critic").double(), self.config.env.variant))

@@ -1,0 +1,55 @@
+"""Progress metrics the runner derives from a batch of rollouts, beyond the losses and reward terms.
+
+- ``tracking/planar_speed_ratio``, ``tracking/yaw_rate_ratio`` (:func:`speed_ratios`): how much of
+  the commanded motion is achieved; the number that says a policy walks.
+- ``reward/alive_return`` (:func:`alive_return`): what staying alive is worth at the current
+  per-step reward, against the one-off termination penalty.
+"""
+
+import math
+
+import torch
+
+from training.controller_policy import CRITIC_VELOCITY
+
+MIN_RATIO_COMMAND = 0.1
+"""Commands (m/s or rad/s) below this are left out of the speed ratios: their ratio is noise."""
+
+
+def speed_ratios(actor: torch.Tensor, critic: torch.Tensor, variant_name: str) -> dict:
+    """How much of the commanded motion the robots achieve, unconfounded by which commands were drawn.
+
+    ``tracking/planar_speed_ratio``: mean of (v_xy . c_xy) / |c_xy|^2 over steps whose planar command
+    is at least MIN_RATIO_COMMAND; ``tracking/yaw_rate_ratio``: mean of omega_z c_omega / c_omega^2
+    likewise. 0 for a robot that stands still, 1 for perfect tracking. The command and omega_B come from
+    o^h in the actor observation, the true base velocity from the critic's."""
+    from systems.observation_history import OBS_ANGULAR_VELOCITY, OBS_COMMAND
+    from systems.policy import actor_observation_layout
+
+    o = actor_observation_layout(variant_name)["observation"].start
+    command = actor[..., o + OBS_COMMAND.start:o + OBS_COMMAND.stop].reshape(-1, 3)
+    omega = actor[..., o + OBS_ANGULAR_VELOCITY.start:o + OBS_ANGULAR_VELOCITY.stop].reshape(-1, 3)
+    v = critic[..., CRITIC_VELOCITY].reshape(-1, 3)
+    out = {}
+    planar = command[:, :2].norm(dim=1)
+    keep = planar >= MIN_RATIO_COMMAND
+    if keep.any():
+        out["tracking/planar_speed_ratio"] = float(
+            ((v[keep, :2] * command[keep, :2]).sum(1) / planar[keep] ** 2).mean())
+    keep = command[:, 2].abs() >= MIN_RATIO_COMMAND
+    if keep.any():
+        out["tracking/yaw_rate_ratio"] = float((omega[keep, 2] / command[keep, 2]).mean())
+    return out
+
+
+def alive_return(reward_per_step: float, gamma: float) -> float:
+    """The discounted return of staying alive forever at `reward_per_step`: r / (1 - gamma).
+
+    Compared with the one-off termination penalty (-0.2): when it is lower, ending the episode early
+    is the better deal for the policy. That happens with the per-step reward unclipped
+    (``rewards.only_positive_rewards: false``) once the penalties outweigh the tracking terms; the
+    exploration noise alone costs action smoothness, joint acceleration and foot slip. Seen in
+    training: with action std 0.4 and k_c 0.6, -0.004 per step (alive return -1.5) and 80-90 % of
+    episodes ending in a fall within 50 iterations.
+    """
+    return float(reward_per_step) / (1.0 - float(gamma)) if gamma < 1 else math.copysign(math.inf, reward_per_step)
