@@ -4,11 +4,14 @@ All in one run, next to the bare MultibodyPlant (standing, ConstantVectorSource
 targets) on the same morphology and terrain:
 
 - ``bare_plant_steps_per_s``: the baseline;
-- ``worker_collection``: one RolloutWorker in this process, K slots, T steps
-  (the TrainingLoop Diagram with the stochastic Policy LeafSystem, rewards,
-  observations), samples/s and the ratio to the bare plant;
-- ``loop``: the Runner (process pool, collection + PPO update) with 1 and 2
-  workers, samples/s after a warm-up iteration, collection and update time per
+- ``worker_collection``: one worker in this process, K environments, T steps,
+  samples/s and the ratio to the bare plant, for both kinds: ``slots``, the
+  RolloutWorker (one TrainingLoop Diagram per environment: the stochastic
+  Policy LeafSystem, rewards, observations), and ``vectorized``, the
+  VectorRolloutWorker (the same computation batched over the K robots, a few
+  to a plant; training/vector_env.py), with the speed-up of the second;
+- ``loop``: the Runner (process pool, collection + PPO update, vectorized
+  workers as configured by default) with 1 and 2 workers, samples/s after a warm-up iteration, collection and update time per
   iteration, and the 2-vs-1 worker speed-up;
 - ``ppo_update_s``: the PPO update alone at the paper's batch (450 x 120 by
   default) with random data.
@@ -34,21 +37,24 @@ from training.config import config_to_dict, named_config
 from training.controller_policy import ControllerPolicy
 from training.ppo import PPO
 from training.runner import Runner
-from training.worker import RolloutRequest, RolloutWorker, WorkerSpec
+from training.vector_worker import worker_class
+from training.worker import RolloutRequest, WorkerSpec
 
 
-def _config(args, workers: int, envs: int):
+def _config(args, workers: int, envs: int, vectorized: bool = True):
     c = named_config("smoke")
     env = dataclasses.replace(c.env, variant=args.variant, robots=[args.robot], terrain_kinds=["flat"],
-                              episode_length_s=20.0, rebuild_period_s=1e9)
+                              episode_length_s=20.0, rebuild_period_s=1e9, vectorized=vectorized,
+                              robots_per_plant=args.robots_per_plant)
     runner = dataclasses.replace(c.runner, num_envs=envs, steps_per_env=args.steps, workers=workers,
                                  checkpoint_every=10**6, tensorboard=False, action_std=args.action_std)
     return dataclasses.replace(c, env=env, runner=runner)
 
 
-def worker_collection(args) -> float:
-    config = _config(args, 1, args.envs_per_worker)
-    worker = RolloutWorker(WorkerSpec(config_to_dict(config), 0, args.envs_per_worker, seed=0))
+def worker_collection(args, vectorized: bool) -> float:
+    config = _config(args, 1, args.envs_per_worker, vectorized)
+    spec = WorkerSpec(config_to_dict(config), 0, args.envs_per_worker, seed=0)
+    worker = worker_class(spec)(spec)
     networks = make_networks(args.variant, 0, NetworkConfig(action_std=args.action_std))
     weights = {k: v.numpy() for k, v in networks.state_dict().items()}
     curriculum = {"robots": {args.robot: [(0, reference_robot(args.robot))]},
@@ -93,7 +99,8 @@ def main(argv=None) -> None:
     p = parser(__doc__.splitlines()[0])
     p.add_argument("--robot", default="a1")
     p.add_argument("--variant", default="moral_plus")
-    p.add_argument("--envs-per-worker", type=int, default=8, help="environment slots per worker")
+    p.add_argument("--envs-per-worker", type=int, default=8, help="environments per worker")
+    p.add_argument("--robots-per-plant", type=int, default=8, help="robots sharing a plant (vectorized)")
     p.add_argument("--steps", type=int, default=120, help="control steps per environment per iteration")
     p.add_argument("--iterations", type=int, default=2, help="timed iterations of the whole loop")
     p.add_argument("--max-workers", type=int, default=2, help="largest worker count of the loop benchmark")
@@ -110,13 +117,16 @@ def main(argv=None) -> None:
     q0 = sim.spawn_positions()
     bare = timed_control_rate(
         diagram, lambda c: plant.SetPositions(plant.GetMyMutableContextFromRoot(c), instance, q0), 4.0, args.repeats)
-    worker = worker_collection(args)
+    slots, vectorized = worker_collection(args, False), worker_collection(args, True)
     loops = [loop_rate(args, w) for w in sorted({1, args.max_workers})]
     result = {
         "benchmark": "training", "robot": args.robot, "variant": args.variant, "terrain": "flat",
         "bare_plant_steps_per_s": bare,
-        "worker_collection": {"samples_per_s": worker, "ratio_to_bare_plant": worker / bare,
-                              "envs": args.envs_per_worker, "steps": args.steps},
+        "worker_collection": {
+            "slots": {"samples_per_s": slots, "ratio_to_bare_plant": slots / bare},
+            "vectorized": {"samples_per_s": vectorized, "ratio_to_bare_plant": vectorized / bare,
+                           "robots_per_plant": args.robots_per_plant},
+            "vectorized_speedup": vectorized / slots, "envs": args.envs_per_worker, "steps": args.steps},
         "loop": loops,
         "ppo_update_s": ppo_update_seconds(args), "ppo_update_batch": args.update_envs * args.update_steps,
         "machine": machine(),

@@ -214,8 +214,12 @@ def test_smoke_training_checkpoints_and_resumes(tmp_path, capsys):
     (run_dir / "checkpoints" / "model_000002.pt").unlink()
     (run_dir / "checkpoints" / "state_000002.pt").rename(run_dir / "checkpoints" / ".state_000002.pt.x.tmp")
     assert latest_checkpoint(run_dir) == 1
-    assert main(["train", "--resume", str(run_dir), "--iterations", "4", "--json"]) == 0
+    # The first iterations ran vectorised (the default); the resume runs the per-environment Diagrams: how
+    # a run executes may change on resume, and the change is on record in events.jsonl.
+    assert main(["train", "--resume", str(run_dir), "--iterations", "4", "--no-vectorized", "--json"]) == 0
     resumed = json.loads(capsys.readouterr().out)
+    events = [json.loads(line)["message"] for line in (run_dir / "events.jsonl").read_text().splitlines()]
+    assert any("resumed with" in e and "vectorized=False" in e for e in events)
     assert resumed["iterations"] == 4 and latest_checkpoint(run_dir) == 4
     assert (run_dir / "config.yaml").read_text() == original  # the resolved config is the run's record
     metrics = _metrics(run_dir)

@@ -52,6 +52,14 @@ class EnvConfig:
     """plant_pd (fast), pd (JointPdController LeafSystem) or actuator_net."""
     admission: bool = True
     """Screen new robot configurations with the 2 s stand test (diagrams/admission.py)."""
+    vectorized: bool = True
+    """Step each worker's environments together, a few robots to a plant, with the controller and reward
+    computed in numpy over all of them (training/vector_env.py: the same observations, actions and
+    rewards as the TrainingLoop Diagram, 2x faster); False runs one TrainingLoop Diagram per environment
+    (training/env.py), which the pd and actuator_net joint controllers and hydroelastic contact need. All
+    of a worker's worlds are redrawn together every max(rebuild_period_s, episode_length_s)."""
+    robots_per_plant: int = 8
+    """Robots sharing one plant when vectorized (>= 1; training/vector_plant.py says why not all)."""
 
     def __post_init__(self):
         if self.variant not in VARIANTS:
@@ -68,6 +76,14 @@ class EnvConfig:
             raise ValueError(f"env.rebuild_period_s: must be >= 0, got {self.rebuild_period_s!r}")
         if self.joint_controller not in ("plant_pd", "pd", "actuator_net"):
             raise ValueError(f"env.joint_controller: must be plant_pd, pd or actuator_net, got {self.joint_controller!r}")
+        if self.vectorized and self.joint_controller != "plant_pd":
+            raise ValueError(f"env.joint_controller: env.vectorized runs the plant PD only (plant_pd), "
+                             f"got {self.joint_controller!r}; set env.vectorized: false for it")
+        if self.vectorized and self.simulation.contact_model != "point":
+            raise ValueError(f"env.simulation.contact_model: env.vectorized needs point contact, "
+                             f"got {self.simulation.contact_model!r}; set env.vectorized: false for it")
+        if not (isinstance(self.robots_per_plant, int) and self.robots_per_plant >= 1):
+            raise ValueError(f"env.robots_per_plant: must be an integer >= 1, got {self.robots_per_plant!r}")
 
 
 @dataclass(kw_only=True)

@@ -16,7 +16,8 @@ import traceback
 from dataclasses import replace
 
 from training.processes import WORKER_ENVIRONMENT, single_threaded_children
-from training.worker import RolloutRequest, RolloutResult, RolloutWorker, WorkerSpec
+from training.vector_worker import worker_class
+from training.worker import RolloutRequest, RolloutResult, WorkerSpec
 
 
 class WorkerFailed(RuntimeError):
@@ -27,7 +28,7 @@ def _worker_main(connection, spec: WorkerSpec) -> None:
     # One BLAS thread per worker comes from the environment it was started in (training/processes.py).
     try:
         try:
-            worker = RolloutWorker(spec)
+            worker = worker_class(spec)(spec)
         except Exception:  # noqa: BLE001 - any failure to build is reported to the pool, which replaces us
             connection.send(("error", traceback.format_exc()))
             return
@@ -189,7 +190,7 @@ class RayPool(_Base):
             self._owns_ray = True
         else:
             self._owns_ray = False
-        self._actor_class = ray.remote(num_cpus=1, max_restarts=0)(RolloutWorker)
+        self._actor_class = ray.remote(num_cpus=1, max_restarts=0)(worker_class(self.specs[0]))
         self._actors = [self._actor_class.remote(spec) for spec in self.specs]
 
     def collect(self, requests: list[RolloutRequest], after_dispatch=None) -> list[RolloutResult]:

@@ -340,6 +340,10 @@ class Runner:
         self.iteration = int(state["iteration"])
         self._truncate_metrics()
         self.log(f"resumed {self.run_dir} at iteration {self.iteration}")
+        # config.yaml keeps the run's start; what a resume may change (how it executes) goes on record here.
+        r = self.config.runner
+        self._event(f"resumed with workers={r.workers} backend={r.backend} vectorized={self.config.env.vectorized} "
+                    f"iterations={r.iterations}")
 
     def _initialise_from(self, path) -> None:
         if not Path(path).is_file():

@@ -75,6 +75,27 @@ class RolloutResult:
     stats: dict = field(default_factory=dict)
 
 
+def draw_world(rng: np.random.Generator, curriculum: dict, kinds: list, kind_p: np.ndarray) -> World:
+    """A (robot, terrain) pair from a curriculum snapshot: the reference robot uniformly, one of its
+    configurations uniformly, the terrain family by the lottery `kind_p` over `kinds`, one of that
+    family's configurations uniformly."""
+    robots = sorted(curriculum["robots"])
+    robot = robots[int(rng.integers(len(robots)))]
+    configs = curriculum["robots"][robot]
+    robot_id, morphology = configs[int(rng.integers(len(configs)))]
+    kind = kinds[int(rng.choice(len(kinds), p=kind_p))]
+    terrains = curriculum["terrains"][robot][kind]
+    terrain_id, terrain_config = terrains[int(rng.integers(len(terrains)))]
+    return World(robot, int(robot_id), morphology, kind, int(terrain_id), terrain_from_config(kind, terrain_config))
+
+
+def terrain_lottery(kinds) -> tuple[list, np.ndarray]:
+    """The paper's terrain family probabilities renormalised over `kinds`."""
+    kinds = list(kinds)
+    p = np.array([KIND_PROBABILITIES[k] for k in kinds])
+    return kinds, p / p.sum()
+
+
 class _DropHalfSpaceNotice(logging.Filter):
     """Drake warns at every plant build that half spaces do not take part in *deformable* contact; we have
     no deformables, and a worker builds hundreds of plants: keep every other warning, drop this one."""
@@ -96,9 +117,7 @@ class RolloutWorker:
                                                                      learn_action_std=runner.learn_action_std))
         self.slots = [EnvSlot(self.config.env, self.config.rewards, self.networks, self.variant)
                       for _ in range(spec.num_envs)]
-        kinds = list(self.config.env.terrain_kinds)
-        p = np.array([KIND_PROBABILITIES[k] for k in kinds])
-        self._kinds, self._kind_p = kinds, p / p.sum()
+        self._kinds, self._kind_p = terrain_lottery(self.config.env.terrain_kinds)
         self._next_obs: list = [None] * spec.num_envs
         self._episodes = [self._new_episode() for _ in range(spec.num_envs)]
 
@@ -108,14 +127,7 @@ class RolloutWorker:
         return {"length": 0, "return": 0.0, "terms": np.zeros(len(REWARD_TERMS))}
 
     def _draw_world(self, curriculum: dict) -> World:
-        robots = sorted(curriculum["robots"])
-        robot = robots[int(self.rng.integers(len(robots)))]
-        configs = curriculum["robots"][robot]
-        robot_id, morphology = configs[int(self.rng.integers(len(configs)))]
-        kind = self._kinds[int(self.rng.choice(len(self._kinds), p=self._kind_p))]
-        terrains = curriculum["terrains"][robot][kind]
-        terrain_id, terrain_config = terrains[int(self.rng.integers(len(terrains)))]
-        return World(robot, int(robot_id), morphology, kind, int(terrain_id), terrain_from_config(kind, terrain_config))
+        return draw_world(self.rng, curriculum, self._kinds, self._kind_p)
 
     def _start_episode(self, k: int, curriculum: dict) -> None:
         slot = self.slots[k]

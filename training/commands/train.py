@@ -8,6 +8,7 @@ config it was started with (only ``--iterations`` and the worker placement
 options may change). Ctrl-C stops cleanly after writing a checkpoint.
 """
 
+import argparse
 import dataclasses
 import time
 from pathlib import Path
@@ -30,6 +31,9 @@ def register(subparsers) -> None:
     p.add_argument("--workers", type=int, default=None, help="rollout worker processes / Ray actors")
     p.add_argument("--backend", choices=("process", "ray"), default=None, help="where workers run (default process)")
     p.add_argument("--ray-address", default=None, help="join this Ray cluster (with --backend ray)")
+    p.add_argument("--vectorized", action=argparse.BooleanOptionalAction, default=None,
+                   help="step each worker's environments together in shared plants (env.vectorized); an execution "
+                        "setting like --workers, so a resumed run may change it")
     p.add_argument("--seed", type=int, default=None, help="seed of every random draw")
     p.add_argument("--variant", default=None, help="controller variant (overrides the config's env.variant)")
     p.add_argument("--robots", default=None, help="comma-separated reference robots (overrides env.robots)")
@@ -63,6 +67,8 @@ def _resolve(args):
         env = dataclasses.replace(env, robots=[r.strip() for r in args.robots.split(",") if r.strip()])
     if args.terrains is not None:
         env = dataclasses.replace(env, terrain_kinds=[k.strip() for k in args.terrains.split(",") if k.strip()])
+    if args.vectorized is not None:
+        env = dataclasses.replace(env, vectorized=args.vectorized)
     overrides = {"iterations": args.iterations, "num_envs": args.envs, "steps_per_env": args.steps,
                  "workers": args.workers, "backend": args.backend, "ray_address": args.ray_address,
                  "seed": args.seed, "checkpoint_every": args.checkpoint_every,
