@@ -100,7 +100,7 @@ def main(argv=None) -> None:
     p.add_argument("--robot", default="a1")
     p.add_argument("--variant", default="moral_plus")
     p.add_argument("--envs-per-worker", type=int, default=8, help="environments per worker")
-    p.add_argument("--robots-per-plant", type=int, default=8, help="robots sharing a plant (vectorized)")
+    p.add_argument("--robots-per-plant", type=int, default=2, help="robots sharing a plant (vectorized)")
     p.add_argument("--steps", type=int, default=120, help="control steps per environment per iteration")
     p.add_argument("--iterations", type=int, default=2, help="timed iterations of the whole loop")
     p.add_argument("--max-workers", type=int, default=2, help="largest worker count of the loop benchmark")

@@ -58,7 +58,7 @@ class EnvConfig:
     rewards as the TrainingLoop Diagram, 2x faster); False runs one TrainingLoop Diagram per environment
     (training/env.py), which the pd and actuator_net joint controllers and hydroelastic contact need. All
     of a worker's worlds are redrawn together every max(rebuild_period_s, episode_length_s)."""
-    robots_per_plant: int = 8
+    robots_per_plant: int = 2
     """Robots sharing one plant when vectorized (>= 1; training/vector_plant.py says why not all)."""
 
     def __post_init__(self):

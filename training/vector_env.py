@@ -1,14 +1,14 @@
-"""K training environments in one MultibodyPlant, stepped together: rollouts at the speed of the plant.
+"""K training environments stepped together: the controller and the reward in numpy over all of them.
 
 An :class:`training.env.EnvSlot` runs one robot in its own TrainingLoop
 Diagram, whose Python LeafSystems (observation history, estimator, policy,
 heightmap sensor, privileged observation, reward) each cross into Python
-several times per control step: per sample, Drake's physics is about 0.2 ms
-and the Python around it 2.5 ms (benchmarks/README.md). A :class:`VectorEnv`
-puts K robots, each on its own tile of one :class:`TerrainWorld`, into a single
-discrete MultibodyPlant and computes what those systems compute for all K at
-once in numpy: one estimator and one actor evaluation per control step, one
-penetration query, one reward evaluation over K rows.
+several times per control step: of the 2.5 ms a sample cost there, less than
+half was Drake's physics (benchmarks/README.md). A :class:`VectorEnv` puts its
+K robots, each on its own terrain tile, a few to a discrete MultibodyPlant
+(training/vector_plant.py), and computes what those systems compute for all K
+at once in numpy: one estimator and one actor evaluation per control step,
+one reward evaluation over K rows. Collection is then bound by the physics.
 
 It reproduces the TrainingLoop Diagram step for step, including Drake's event
 timing (tests/test_vector_env.py compares the two on the same robot):
@@ -64,7 +64,7 @@ from training.vector_plant import RobotGroupPlant
 
 NUM_JOINTS = 12
 NUM_FEET = len(LEG_NAMES)
-DEFAULT_ROBOTS_PER_PLANT = 8
+DEFAULT_ROBOTS_PER_PLANT = 2
 """Robots sharing one plant (training/vector_plant.py says why not all of them)."""
 _TIME_EPS = 1e-9
 
@@ -149,7 +149,7 @@ class VectorEnv:
         if len(worlds) != self.num_envs:
             raise ValueError(f"worlds: expected {self.num_envs}, got {len(worlds)}")
         K = self.num_envs
-        # Split as evenly as the plant size allows: 48 in plants of 8 is 6 x 8, 10 is 5 + 5.
+        # Split as evenly as the plant size allows: 48 in plants of 8 is 6 x 8, 10 in plants of 4 is 3 + 4 + 3.
         count = -(-K // self.robots_per_plant)
         bounds = list(itertools.pairwise(np.linspace(0, K, count + 1).round().astype(int)))
         self._groups = [RobotGroupPlant([w.morphology for w in worlds[a:b]], [w.terrain for w in worlds[a:b]],

@@ -5,11 +5,14 @@ plant, moves robots, sets their PD targets, advances, and reads back what the
 observations and rewards need for all its robots at once (states, foot and
 termination contacts, shank poses and velocities, terrain heights).
 
-Why several plants rather than one: Drake's SAP solver iterates a plant's
-contact problem until all of it converges, so one plant of K robots costs K
-times its worst robot's iterations. Measured with the stage-5 MorAL+ policy on
-sampled robots (action std 0.4), per sample: 1.23 ms in plants of 4 or 12
-robots, 1.60 ms in one plant of 48 (benchmarks/README.md).
+Why several small plants rather than one: Drake's SAP solver iterates a plant's
+contact problem until all of it has converged, so in one plant of K robots
+every robot pays for the worst one's iterations. Measured with a rollout
+worker of 48 sampled robots under the stage-5 MorAL+ policy (action std 0.4),
+the same worlds and seeds, per sample: 0.87-1.02 ms with 1 robot per plant,
+0.74-0.87 ms with 2, 0.87-0.93 with 4, 0.91-1.05 with 8, 1.14-1.20 with 16,
+1.65-1.78 with 48 (benchmarks/README.md). One robot per plant loses again to
+the fixed cost of each plant's calls.
 """
 
 from __future__ import annotations
