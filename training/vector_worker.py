@@ -24,7 +24,6 @@ import torch
 from systems.networks import NetworkConfig, make_networks
 from systems.reward_terms import REWARD_TERMS, total_reward
 from training.config import config_from_dict
-from training.curriculum import tracking_indicators
 from training.vector_env import VectorEnv
 from training.worker import (
     RolloutRequest,
@@ -32,7 +31,9 @@ from training.worker import (
     RolloutWorker,
     WorkerSpec,
     _DropHalfSpaceNotice,
+    add_tracking_indicators,
     draw_world,
+    empty_rollout,
     terrain_lottery,
 )
 
@@ -86,16 +87,7 @@ class VectorRolloutWorker:
             self._rebuild(request.curriculum)
         T, K = request.steps, env.num_envs
         critic_size = env.observe()[0].shape[1]
-        out = {
-            "actor": np.zeros((T, K, self.networks.actor.mlp.input_size), np.float32),
-            "critic": np.zeros((T, K, critic_size), np.float32), "history": np.zeros((T, K, 270), np.float32),
-            "actions": np.zeros((T, K, 12), np.float32), "rewards": np.zeros((T, K), np.float32),
-            "reward_terms": np.zeros((T, K, len(REWARD_TERMS)), np.float32),
-            "dones": np.zeros((T, K), bool), "timeouts": np.zeros((T, K), bool),
-            "robot_ids": np.zeros((T, K), np.int64), "terrain_ids": np.zeros((T, K), np.int64),
-            "is_zero": np.zeros((T, K), bool), "nu_lin": np.zeros((T, K)), "nu_zero": np.zeros((T, K)),
-            "forfeit_s": np.zeros((T, K)),
-        }
+        out = empty_rollout(T, K, self.networks.actor.mlp.input_size, critic_size)
         timeout_index, timeout_critic, episodes = [], [], []
         command, base_velocity = np.zeros((T, K, 3)), np.zeros((T, K, 3))
         yaw_rate, failed = np.zeros((T, K)), np.zeros((T, K), bool)
@@ -150,10 +142,7 @@ class VectorRolloutWorker:
                 self._rebuild(request.curriculum)
             elif done.any():
                 env.refresh()
-        is_zero, nu_lin, nu_zero = tracking_indicators(command.reshape(-1, 3), base_velocity.reshape(-1, 3),
-                                                       yaw_rate.reshape(-1), max_lin)
-        out["is_zero"], out["nu_lin"], out["nu_zero"] = (a.reshape(T, K) for a in (is_zero, nu_lin, nu_zero))
-        out["nu_lin"][failed] = out["nu_zero"][failed] = np.nan  # a broken simulation says nothing about tracking
+        add_tracking_indicators(out, command, base_velocity, yaw_rate, failed, max_lin)
         last_critic, last_history = env.observe()
         return RolloutResult(
             **out,

@@ -89,6 +89,29 @@ def draw_world(rng: np.random.Generator, curriculum: dict, kinds: list, kind_p: 
     return World(robot, int(robot_id), morphology, kind, int(terrain_id), terrain_from_config(kind, terrain_config))
 
 
+def empty_rollout(T: int, K: int, actor_size: int, critic_size: int) -> dict:
+    """The (T, K, ...) arrays of a RolloutResult a worker fills step by step, zeroed."""
+    return {
+        "actor": np.zeros((T, K, actor_size), np.float32), "critic": np.zeros((T, K, critic_size), np.float32),
+        "history": np.zeros((T, K, 270), np.float32), "actions": np.zeros((T, K, 12), np.float32),
+        "rewards": np.zeros((T, K), np.float32), "reward_terms": np.zeros((T, K, len(REWARD_TERMS)), np.float32),
+        "dones": np.zeros((T, K), bool), "timeouts": np.zeros((T, K), bool),
+        "robot_ids": np.zeros((T, K), np.int64), "terrain_ids": np.zeros((T, K), np.int64),
+        "is_zero": np.zeros((T, K), bool), "nu_lin": np.zeros((T, K)), "nu_zero": np.zeros((T, K)),
+        "forfeit_s": np.zeros((T, K)),
+    }
+
+
+def add_tracking_indicators(out: dict, command, base_velocity, yaw_rate, failed, max_lin) -> None:
+    """The curricula's tracking indicators of every step at once; none for a step whose simulation
+    failed (a broken simulation says nothing about tracking)."""
+    T, K = failed.shape
+    is_zero, nu_lin, nu_zero = tracking_indicators(command.reshape(-1, 3), base_velocity.reshape(-1, 3),
+                                                   yaw_rate.reshape(-1), max_lin)
+    out["is_zero"], out["nu_lin"], out["nu_zero"] = (a.reshape(T, K) for a in (is_zero, nu_lin, nu_zero))
+    out["nu_lin"][failed] = out["nu_zero"][failed] = np.nan
+
+
 def terrain_lottery(kinds) -> tuple[list, np.ndarray]:
     """The paper's terrain family probabilities renormalised over `kinds`."""
     kinds = list(kinds)
@@ -154,15 +177,7 @@ class RolloutWorker:
         T, K = request.steps, len(self.slots)
         critic_size = len(self._next_obs[0][0])
         actor_size = self.networks.actor.mlp.input_size
-        out = {
-            "actor": np.zeros((T, K, actor_size), np.float32), "critic": np.zeros((T, K, critic_size), np.float32),
-            "history": np.zeros((T, K, 270), np.float32), "actions": np.zeros((T, K, 12), np.float32),
-            "rewards": np.zeros((T, K), np.float32), "reward_terms": np.zeros((T, K, len(REWARD_TERMS)), np.float32),
-            "dones": np.zeros((T, K), bool), "timeouts": np.zeros((T, K), bool),
-            "robot_ids": np.zeros((T, K), np.int64), "terrain_ids": np.zeros((T, K), np.int64),
-            "is_zero": np.zeros((T, K), bool), "nu_lin": np.zeros((T, K)), "nu_zero": np.zeros((T, K)),
-            "forfeit_s": np.zeros((T, K)),
-        }
+        out = empty_rollout(T, K, actor_size, critic_size)
         timeout_index, timeout_critic, episodes = [], [], []
         command, base_velocity = np.zeros((T, K, 3)), np.zeros((T, K, 3))
         yaw_rate, failed = np.zeros((T, K)), np.zeros((T, K), bool)
@@ -207,11 +222,7 @@ class RolloutWorker:
                     self._start_episode(k, request.curriculum)
                 else:
                     self._next_obs[k] = slot.observe()
-        # The curricula's tracking indicators, for all steps at once.
-        is_zero, nu_lin, nu_zero = tracking_indicators(command.reshape(-1, 3), base_velocity.reshape(-1, 3),
-                                                       yaw_rate.reshape(-1), max_lin)
-        out["is_zero"], out["nu_lin"], out["nu_zero"] = (a.reshape(T, K) for a in (is_zero, nu_lin, nu_zero))
-        out["nu_lin"][failed] = out["nu_zero"][failed] = np.nan  # a broken simulation says nothing about tracking
+        add_tracking_indicators(out, command, base_velocity, yaw_rate, failed, max_lin)
         elapsed = time.perf_counter() - start
         return RolloutResult(
             **out,
