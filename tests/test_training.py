@@ -227,6 +227,7 @@ def test_smoke_training_checkpoints_and_resumes(tmp_path, capsys):
     assert all(np.isfinite(m["loss/value"]) and m["perf/samples_per_s"] > 0 for m in metrics)
     assert all(f"reward/{t}" in metrics[-1] for t in REWARD_TERMS)
     assert all(np.isfinite(m["reward/alive_return"]) for m in metrics)
+    assert {"tracking/planar_speed_ratio/a1", "tracking/planar_speed_ratio/anymal_c"} <= set(metrics[-1])
     assert sorted(p.name for p in (run_dir / "checkpoints").glob("model_*.pt")) == [
         "model_000002.pt", "model_000003.pt", "model_000004.pt"]  # keep_checkpoints: 3
     assert any((run_dir / "tensorboard").iterdir())
@@ -358,6 +359,13 @@ def test_speed_ratios_measure_achieved_fraction_of_the_command():
     assert ratios["tracking/planar_speed_ratio"] == pytest.approx(0.5)
     assert ratios["tracking/yaw_rate_ratio"] == pytest.approx(0.8)
     assert speed_ratios(torch.zeros(1, 1, 77), torch.zeros(1, 1, 221), "moral_plus") == {}
+    # Per group (the runner: per reference robot): env 1 of each step is a robot that stands still.
+    critic[:, 1, 0:3] = 0.0
+    groups = {"walker": torch.tensor([[True, False]] * 3), "stander": torch.tensor([[False, True]] * 3)}
+    ratios = speed_ratios(actor, critic, "moral_plus", groups)
+    assert ratios["tracking/planar_speed_ratio/walker"] == pytest.approx(0.5)
+    assert ratios["tracking/planar_speed_ratio/stander"] == 0.0
+    assert ratios["tracking/planar_speed_ratio"] == pytest.approx(0.5 * 2 / 5)  # 2 of the 5 judged steps walk
 
 
 def test_worker_applies_the_penalty_scale_of_the_request():

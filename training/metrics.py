@@ -16,13 +16,16 @@ MIN_RATIO_COMMAND = 0.1
 """Commands (m/s or rad/s) below this are left out of the speed ratios: their ratio is noise."""
 
 
-def speed_ratios(actor: torch.Tensor, critic: torch.Tensor, variant_name: str) -> dict:
+def speed_ratios(actor: torch.Tensor, critic: torch.Tensor, variant_name: str,
+                 groups: dict[str, torch.Tensor] | None = None) -> dict:
     """How much of the commanded motion the robots achieve, unconfounded by which commands were drawn.
 
     ``tracking/planar_speed_ratio``: mean of (v_xy . c_xy) / |c_xy|^2 over steps whose planar command
     is at least MIN_RATIO_COMMAND; ``tracking/yaw_rate_ratio``: mean of omega_z c_omega / c_omega^2
     likewise. 0 for a robot that stands still, 1 for perfect tracking. The command and omega_B come from
-    o^h in the actor observation, the true base velocity from the critic's."""
+    o^h in the actor observation, the true base velocity from the critic's. ``groups`` (name -> bool
+    mask of the leading dimensions, e.g. the steps of each reference robot) adds both ratios per group,
+    ``tracking/planar_speed_ratio/<name>``."""
     from systems.observation_history import OBS_ANGULAR_VELOCITY, OBS_COMMAND
     from systems.policy import actor_observation_layout
 
@@ -32,13 +35,16 @@ def speed_ratios(actor: torch.Tensor, critic: torch.Tensor, variant_name: str) -
     v = critic[..., CRITIC_VELOCITY].reshape(-1, 3)
     out = {}
     planar = command[:, :2].norm(dim=1)
-    keep = planar >= MIN_RATIO_COMMAND
-    if keep.any():
-        out["tracking/planar_speed_ratio"] = float(
-            ((v[keep, :2] * command[keep, :2]).sum(1) / planar[keep] ** 2).mean())
-    keep = command[:, 2].abs() >= MIN_RATIO_COMMAND
-    if keep.any():
-        out["tracking/yaw_rate_ratio"] = float((omega[keep, 2] / command[keep, 2]).mean())
+    for suffix, rows in [("", None)] + [(f"/{name}", mask.reshape(-1)) for name, mask in (groups or {}).items()]:
+        keep = planar >= MIN_RATIO_COMMAND
+        keep = keep if rows is None else keep & rows
+        if keep.any():
+            out["tracking/planar_speed_ratio" + suffix] = float(
+                ((v[keep, :2] * command[keep, :2]).sum(1) / planar[keep] ** 2).mean())
+        keep = command[:, 2].abs() >= MIN_RATIO_COMMAND
+        keep = keep if rows is None else keep & rows
+        if keep.any():
+            out["tracking/yaw_rate_ratio" + suffix] = float((omega[keep, 2] / command[keep, 2]).mean())
     return out
 
 

@@ -176,7 +176,7 @@ class Runner:
         stats["curriculum/penalty_scale"] = penalty_scale
 
         stats.update(self._curricula(results))
-        stats.update(self._rollout_stats(results, cat))
+        stats.update(self._rollout_stats(results, cat, snapshot))
         stats.update({"time/collection_s": t1 - t0, "time/update_s": t2 - t1, "time/iteration_s": t2 - t0,
                       "perf/samples_per_s": self.steps * self.num_envs / (t2 - t0),
                       "perf/collection_samples_per_s": self.steps * self.num_envs / (t1 - t0),
@@ -216,7 +216,7 @@ class Runner:
         out["curriculum/updates"] = self.curriculum_updates
         return out
 
-    def _rollout_stats(self, results, cat) -> dict:
+    def _rollout_stats(self, results, cat, snapshot: dict) -> dict:
         terms = cat("reward_terms").double().mean(dim=(0, 1))
         out = {f"reward/{name}": float(v) for name, v in zip(REWARD_TERMS, terms)}
         rewards = cat("rewards")
@@ -228,7 +228,11 @@ class Runner:
         alive = rewards[~early]
         out["reward/alive_return"] = alive_return(float(alive.double().mean()) if alive.numel() else 0.0,
                                                   self.config.ppo.gamma)
-        out.update(speed_ratios(cat("actor").double(), cat("critic").double(), self.config.env.variant))
+        # Per reference robot too: which of them has started to walk.
+        robot_ids = cat("robot_ids")
+        groups = {robot: torch.isin(robot_ids, torch.tensor([i for i, _ in configs]))
+                  for robot, configs in snapshot["robots"].items()}
+        out.update(speed_ratios(cat("actor").double(), cat("critic").double(), self.config.env.variant, groups))
         episodes = [e for r in results for e in r.episodes]
         out["episode/count"] = len(episodes)
         if episodes:
