@@ -133,7 +133,11 @@ def summarize(stages: list[Stage]) -> dict:
                          "action_std": runner.get("action_std"), "learn_action_std": runner.get("learn_action_std"),
                          "init_checkpoint": runner.get("init_checkpoint") or None,
                          "learning_rate": s.config["ppo"].get("learning_rate"),
-                         "desired_kl": s.config["ppo"].get("desired_kl"), "seed": runner.get("seed")},
+                         "desired_kl": s.config["ppo"].get("desired_kl"), "seed": runner.get("seed"),
+                         "command_range_fraction": (env.get("commands") or {}).get("range_fraction"),
+                         # None: the config predates the option (those runs stepped one Diagram per
+                         # environment); a resume that switched is in the run's events.jsonl.
+                         "vectorized": env.get("vectorized")},
             "final": {k: _mean(s.metrics[-SUMMARY_WINDOW:], k) for k in FINAL_KEYS},
         })
     return {"variant": stages[-1].config["env"]["variant"], "stages": out_stages, "total_samples": total_samples,

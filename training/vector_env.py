@@ -3,8 +3,8 @@
 An :class:`training.env.EnvSlot` runs one robot in its own TrainingLoop
 Diagram, whose Python LeafSystems (observation history, estimator, policy,
 heightmap sensor, privileged observation, reward) each cross into Python
-several times per control step: of the 2.5 ms a sample cost there, less than
-half was Drake's physics (benchmarks/README.md). A :class:`VectorEnv` puts its
+several times per control step: of the 2.5-3 ms a sample cost there, about a
+quarter was Drake's own stepping (benchmarks/README.md). A :class:`VectorEnv` puts its
 K robots, each on its own terrain tile, a few to a discrete MultibodyPlant
 (training/vector_plant.py), and computes what those systems compute for all K
 at once in numpy: one estimator and one actor evaluation per control step,
