@@ -1,4 +1,4 @@
-name: moral_plus_flat_5
+name: moral_plus_flat_7
 env:
   variant: moral_plus
   robots: [a1, aliengo, anymal_b, anymal_c]
@@ -17,11 +17,13 @@ env:
     v_x_max: 1.0
     v_y_max: 0.75
     omega_z_max: 1.5
-    range_fraction: 1.0
+    range_fraction: 0.4
     zero_fraction: 0.1
     resample_period: 4.0
   joint_controller: plant_pd
   admission: true
+  vectorized: true
+  robots_per_plant: 2
 ppo:
   gamma: 0.997
   lam: 0.95
@@ -39,20 +41,20 @@ ppo:
   max_grad_norm: 1.0
   estimator_beta: 0.04
 runner:
-  num_envs: 96
-  steps_per_env: 64
+  num_envs: 512
+  steps_per_env: 32
   iterations: 3000
   workers: 2
   backend: process
   ray_address: ''
   seed: 0
-  checkpoint_every: 10
+  checkpoint_every: 5
   keep_checkpoints: 3
   action_std: 0.4
   learn_action_std: false
   worker_timeout_s: 900.0
   max_worker_restarts: 20
-  init_checkpoint: checkpoints/in_progress/moral_plus_flat_3/checkpoints/model_000339.pt
+  init_checkpoint: checkpoints/in_progress/moral_plus_flat_6/checkpoints/model_000284.pt
   tensorboard: true
   progress: true
 rewards:
@@ -116,4 +118,4 @@ terrain_curriculum:
     low: 0.55
 penalty_curriculum:
   initial_penalty_scale: 0.25
-  exponent: 0.999
+  exponent: 1.0
