@@ -60,6 +60,7 @@ from systems.reward_terms import REWARD_TERMS, RewardInputs, compute_rewards
 from systems.variants import ACTION_SCALE, ACTION_SIZE, HISTORY_LENGTH, PROPRIO_OBS_SIZE
 from systems.variants import variant as lookup_variant
 from systems.velocity_command_source import draw_command
+from training.vector_heightmap import VectorHeightmapSensor
 from training.vector_plant import RobotGroupPlant
 
 NUM_JOINTS = 12
@@ -158,21 +159,18 @@ class VectorEnv:
         self._where = [(g, k - a) for g, (a, b) in enumerate(bounds) for k in range(a, b)]
         self._group_of = np.array([g for g, _ in self._where])
         self.worlds = list(worlds)
-        morphologies = [w.morphology for w in worlds]
-        self.morphologies = morphologies
+        self.morphologies = morphologies = [w.morphology for w in worlds]
         per_env = lambda f: np.array([f(m) for m in morphologies], float)
         self._q_nominal = per_env(lambda m: m.nominal_q)
         self._nominal_height = per_env(nominal_standing_height)
         self._descriptor = per_env(descriptor)
         self._k_pd = per_env(lambda m: np.concatenate([m.kp, m.kd]))
-        self._kp, self._kd, self._tau_max = per_env(lambda m: m.kp), per_env(lambda m: m.kd), per_env(
-            lambda m: m.torque_limit)
+        self._kp, self._kd = per_env(lambda m: m.kp), per_env(lambda m: m.kd)
+        self._tau_max = per_env(lambda m: m.torque_limit)
         self._foot_centers = per_env(lambda m: [m.foot_sphere_center(leg) for leg in LEG_NAMES])  # (K, 4, 3)
         self._foot_radius = per_env(lambda m: m.foot_radius)
-        self._scan_points = per_env(scan_grid_for)  # (K, N, 2)
         self._spawn = np.array([self._groups[g].spawn_positions(i) for g, i in self._where])
 
-        n_scan = self._scan_points.shape[1]
         z = lambda *shape: np.zeros((K, *shape))
         self._q_des, self._action, self._actor_obs = z(NUM_JOINTS), z(ACTION_SIZE), z(self.variant.actor_obs_size)
         self._noise = np.zeros((K, 2), dtype=np.int64)  # [seed, counter] of the action noise
@@ -181,11 +179,7 @@ class VectorEnv:
         self._contact_prev, self._swing = z(NUM_FEET), z(NUM_FEET)
         self._primed = np.zeros(K, dtype=bool)
         self._command, self._command_stream, self._next_draw = z(3), np.zeros((K, 2), dtype=np.int64), z()
-        self._scan, self._scan_noisy, self._pending, self._pending_noisy = z(n_scan), z(n_scan), z(n_scan), z(n_scan)
-        # Per-episode sensor state: seed, capture counter, noise scale, latency, next capture, pending time/valid.
-        self._sensor_seed, self._captures = np.zeros(K, dtype=np.int64), np.zeros(K, dtype=np.int64)
-        self._noise_scale, self._latency, self._next_scan = z(), z(), z()
-        self._pending_time, self._pending_valid = z(), np.zeros(K, dtype=bool)
+        self._sensor = VectorHeightmapSensor(self.sensor, per_env(scan_grid_for), self._lookup)
         self.episode_steps = np.zeros(K, dtype=int)
         self.seconds_since_build = 0.0
         self.builds += 1
@@ -209,14 +203,7 @@ class VectorEnv:
         self._draw_command(k)
         self._next_draw[k] = self.config.commands.resample_period
         # HeightmapSensor: per-episode noise scale and latency, then the initial capture, published at once.
-        rng = np.random.default_rng([seed, 0])
-        self._noise_scale[k] = rng.uniform(*self.sensor.noise_scale_range)
-        self._latency[k] = rng.uniform(*self.sensor.latency_range)
-        self._sensor_seed[k], self._captures[k] = seed, 0
-        exact, noisy = self._capture(np.array([k]), self._robot_state()[[k]])
-        self._scan[k], self._scan_noisy[k] = exact[0], noisy[0]
-        self._next_scan[k] = self.sensor.scan_period
-        self._pending_valid[k] = False
+        self._sensor.reset(k, seed, self._robot_state()[k])
         self.episode_steps[k] = 0
         self._obs = None
 
@@ -233,23 +220,6 @@ class VectorEnv:
             while self._next_draw[k] <= limit[k]:
                 self._draw_command(k)
                 self._next_draw[k] += self.config.commands.resample_period
-
-    def _capture(self, envs: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Exact and noisy scans (len(envs), N) of states `x`; advances those envs' capture counters."""
-        quat = x[:, 0:4]
-        w, qx, qy, qz = quat.T
-        yaw = np.arctan2(2.0 * (w * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
-        c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
-        p = self._scan_points[envs]
-        world = np.stack([x[:, 4:5] + c * p[..., 0] - s * p[..., 1], x[:, 5:6] + s * p[..., 0] + c * p[..., 1]], -1)
-        exact = x[:, 6:7] - self._lookup("height", world, envs)
-        noisy = np.empty_like(exact)
-        for i, k in enumerate(envs):
-            rng = np.random.default_rng([int(self._sensor_seed[k]), 1, int(self._captures[k])])
-            scale = self._noise_scale[k]
-            noisy[i] = exact[i] + rng.uniform(-scale, scale, size=exact.shape[1])
-            self._captures[k] += 1
-        return exact, noisy
 
     # --- reading the plant ------------------------------------------------------------------------------
     def _lookup(self, what: str, xy: np.ndarray, envs: np.ndarray | None = None) -> np.ndarray:
@@ -301,7 +271,7 @@ class VectorEnv:
         parts = [_to_base(R, x[:, 22:25]), o_h, self._q_nominal, self._descriptor, feet_contact.astype(float),
                  friction, feet_B_z, self._k_pd]
         if self.variant.critic_heightmap:
-            parts.append(self._scan)
+            parts.append(self._sensor.scan)
         return {"x": x, "R": R, "o_h": o_h, "history": history, "critic": np.concatenate(parts, axis=1),
                 "contact": feet_contact}
 
@@ -323,7 +293,7 @@ class VectorEnv:
         estimate = e.mlp(e.normalize(obs["history"])).astype(np.float64)
         parts = [estimate[:, :3], obs["o_h"], self._q_nominal]
         if self.variant.actor_heightmap:
-            parts.append(self._scan_noisy)
+            parts.append(self._sensor.scan_noisy)
         parts.append(estimate[:, 3:])
         actor_obs = np.concatenate(parts, axis=1)
         action = a.mlp(a.normalize(actor_obs)).astype(np.float64)
@@ -349,20 +319,7 @@ class VectorEnv:
         self._contact_prev = contact.astype(float)
         self._swing = swing
         self._primed[:] = True
-        # HeightmapSensor.DoTick
-        capture = local_time >= self._next_scan - _TIME_EPS
-        if capture.any():
-            envs = np.flatnonzero(capture)
-            exact, noisy = self._capture(envs, x[envs])
-            self._pending[envs], self._pending_noisy[envs] = exact, noisy
-            self._pending_time[envs], self._pending_valid[envs] = local_time[envs], True
-            period = self.sensor.scan_period
-            late = np.floor((local_time[envs] - self._next_scan[envs]) / period + _TIME_EPS) + 1
-            self._next_scan[envs] += period * np.maximum(1, late)
-        publish = self._pending_valid & (local_time >= self._pending_time + self._latency - _TIME_EPS)
-        if publish.any():
-            self._scan[publish], self._scan_noisy[publish] = self._pending[publish], self._pending_noisy[publish]
-            self._pending_valid[publish] = False
+        self._sensor.tick(local_time, x)  # HeightmapSensor.DoTick
         # VelocityCommandSource: draws due at this tick
         self._advance_commands(local_time, inclusive=True)
 
