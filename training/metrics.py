@@ -48,6 +48,13 @@ def speed_ratios(actor: torch.Tensor, critic: torch.Tensor, variant_name: str,
     return out
 
 
+def robot_groups(robot_ids: torch.Tensor, snapshot: dict) -> dict[str, torch.Tensor]:
+    """Reference robot -> mask of the steps whose robot configuration (id) belongs to it, from a
+    curriculum snapshot: the groups of the per-robot speed ratios (which of them has started to walk)."""
+    return {robot: torch.isin(robot_ids, torch.tensor([i for i, _ in configs]))
+            for robot, configs in snapshot["robots"].items()}
+
+
 def alive_return(reward_per_step: float, gamma: float) -> float:
     """The discounted return of staying alive forever at `reward_per_step`: r / (1 - gamma).
 

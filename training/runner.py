@@ -46,7 +46,7 @@ from training.config import TrainConfig, config_to_dict, load_config, save_confi
 from training.controller_policy import ControllerPolicy
 from training.curriculum import RobotCurriculum, TerrainCurriculum, TrackingScores
 from training.env import TERMINATION_CAUSES
-from training.metrics import alive_return, speed_ratios
+from training.metrics import alive_return, robot_groups, speed_ratios
 from training.pool import make_pool
 from training.ppo import PPO
 from training.worker import RolloutRequest, WorkerSpec
@@ -228,11 +228,8 @@ class Runner:
         alive = rewards[~early]
         out["reward/alive_return"] = alive_return(float(alive.double().mean()) if alive.numel() else 0.0,
                                                   self.config.ppo.gamma)
-        # Per reference robot too: which of them has started to walk.
-        robot_ids = cat("robot_ids")
-        groups = {robot: torch.isin(robot_ids, torch.tensor([i for i, _ in configs]))
-                  for robot, configs in snapshot["robots"].items()}
-        out.update(speed_ratios(cat("actor").double(), cat("critic").double(), self.config.env.variant, groups))
+        out.update(speed_ratios(cat("actor").double(), cat("critic").double(), self.config.env.variant,
+                                robot_groups(cat("robot_ids"), snapshot)))
         episodes = [e for r in results for e in r.episodes]
         out["episode/count"] = len(episodes)
         if episodes:
