@@ -203,7 +203,7 @@ class VectorEnv:
         self._draw_command(k)
         self._next_draw[k] = self.config.commands.resample_period
         # HeightmapSensor: per-episode noise scale and latency, then the initial capture, published at once.
-        self._sensor.reset(k, seed, self._robot_state()[k])
+        self._sensor.reset(k, seed, self._groups[g].robot_states()[i])  # at the spawn, at rest
         self.episode_steps[k] = 0
         self._obs = None
 
