@@ -34,6 +34,7 @@ from training.worker import (
     add_tracking_indicators,
     draw_world,
     empty_rollout,
+    empty_tracking,
     terrain_lottery,
 )
 
@@ -89,8 +90,7 @@ class VectorRolloutWorker:
         critic_size = env.observe()[0].shape[1]
         out = empty_rollout(T, K, self.networks.actor.mlp.input_size, critic_size)
         timeout_index, timeout_critic, episodes = [], [], []
-        command, base_velocity = np.zeros((T, K, 3)), np.zeros((T, K, 3))
-        yaw_rate, failed = np.zeros((T, K)), np.zeros((T, K), bool)
+        tracking = empty_tracking(T, K)
         weights = self.config.rewards
         max_lin = (self.config.env.commands.v_x_max, self.config.env.commands.v_y_max)
         for t in range(T):
@@ -114,8 +114,8 @@ class VectorRolloutWorker:
             out["actor"][t], out["actions"][t] = step.actor_observation, step.action
             out["rewards"][t], out["reward_terms"][t] = reward, step.reward_terms
             out["dones"][t], out["timeouts"][t] = done, timed_out
-            command[t], base_velocity[t], yaw_rate[t] = step.command, step.base_lin_vel, step.base_yaw_rate
-            failed[t] = step.failed
+            tracking["command"][t], tracking["base_velocity"][t] = step.command, step.base_lin_vel
+            tracking["yaw_rate"][t], tracking["failed"][t] = step.base_yaw_rate, step.failed
             forfeit = np.maximum(env.max_episode_steps - env.episode_steps, 0) * env.dt
             out["forfeit_s"][t] = np.where(terminated, forfeit, 0.0)
             if timed_out.any():
@@ -142,7 +142,7 @@ class VectorRolloutWorker:
                 self._rebuild(request.curriculum)
             elif done.any():
                 env.refresh()
-        add_tracking_indicators(out, command, base_velocity, yaw_rate, failed, max_lin)
+        add_tracking_indicators(out, tracking, max_lin)
         last_critic, last_history = env.observe()
         return RolloutResult(
             **out,

@@ -102,12 +102,21 @@ def empty_rollout(T: int, K: int, actor_size: int, critic_size: int) -> dict:
     }
 
 
-def add_tracking_indicators(out: dict, command, base_velocity, yaw_rate, failed, max_lin) -> None:
-    """The curricula's tracking indicators of every step at once; none for a step whose simulation
-    failed (a broken simulation says nothing about tracking)."""
+def empty_tracking(T: int, K: int) -> dict:
+    """What each step records for the curricula's tracking indicators (add_tracking_indicators), zeroed:
+    ``command`` and ``base_velocity`` (T, K, 3), ``yaw_rate`` (T, K), ``failed`` (T, K)."""
+    return {"command": np.zeros((T, K, 3)), "base_velocity": np.zeros((T, K, 3)), "yaw_rate": np.zeros((T, K)),
+            "failed": np.zeros((T, K), bool)}
+
+
+def add_tracking_indicators(out: dict, tracking: dict, max_lin) -> None:
+    """The curricula's tracking indicators of every step at once, from an empty_tracking record; none for
+    a step whose simulation failed (a broken simulation says nothing about tracking)."""
+    failed = tracking["failed"]
     T, K = failed.shape
-    is_zero, nu_lin, nu_zero = tracking_indicators(command.reshape(-1, 3), base_velocity.reshape(-1, 3),
-                                                   yaw_rate.reshape(-1), max_lin)
+    is_zero, nu_lin, nu_zero = tracking_indicators(tracking["command"].reshape(-1, 3),
+                                                   tracking["base_velocity"].reshape(-1, 3),
+                                                   tracking["yaw_rate"].reshape(-1), max_lin)
     out["is_zero"], out["nu_lin"], out["nu_zero"] = (a.reshape(T, K) for a in (is_zero, nu_lin, nu_zero))
     out["nu_lin"][failed] = out["nu_zero"][failed] = np.nan
 
@@ -179,8 +188,7 @@ class RolloutWorker:
         actor_size = self.networks.actor.mlp.input_size
         out = empty_rollout(T, K, actor_size, critic_size)
         timeout_index, timeout_critic, episodes = [], [], []
-        command, base_velocity = np.zeros((T, K, 3)), np.zeros((T, K, 3))
-        yaw_rate, failed = np.zeros((T, K)), np.zeros((T, K), bool)
+        tracking = empty_tracking(T, K)
         weights = self.config.rewards
         max_lin = (self.config.env.commands.v_x_max, self.config.env.commands.v_y_max)
         for t in range(T):
@@ -198,9 +206,8 @@ class RolloutWorker:
                 out["actions"][t, k], out["rewards"][t, k], out["reward_terms"][t, k] = \
                     step.action, reward, step.reward_terms
                 out["robot_ids"][t, k], out["terrain_ids"][t, k] = world.robot_config_id, world.terrain_config_id
-                command[t, k], base_velocity[t, k], yaw_rate[t, k] = \
-                    step.command, step.base_lin_vel, step.base_yaw_rate
-                failed[t, k] = step.failed
+                tracking["command"][t, k], tracking["base_velocity"][t, k] = step.command, step.base_lin_vel
+                tracking["yaw_rate"][t, k], tracking["failed"][t, k] = step.base_yaw_rate, step.failed
                 episode = self._episodes[k]
                 episode["length"] += 1
                 episode["return"] += reward
@@ -222,7 +229,7 @@ class RolloutWorker:
                     self._start_episode(k, request.curriculum)
                 else:
                     self._next_obs[k] = slot.observe()
-        add_tracking_indicators(out, command, base_velocity, yaw_rate, failed, max_lin)
+        add_tracking_indicators(out, tracking, max_lin)
         elapsed = time.perf_counter() - start
         return RolloutResult(
             **out,
