@@ -243,10 +243,6 @@ class VectorEnv:
         parts = [group.contacts() for group in self._groups]
         return tuple(np.concatenate([p[i] for p in parts]) for i in range(3))
 
-    def _feet(self, R_shank: np.ndarray, p_shank: np.ndarray) -> np.ndarray:
-        """Foot sphere centres in the world (K, 4, 3) from the shank poses."""
-        return p_shank + np.einsum("klij,klj->kli", R_shank, self._foot_centers)
-
     def _shank_kinematics(self, velocities: bool):
         poses = [group.shank_poses() for group in self._groups]
         R, p = np.concatenate([a for a, _ in poses]), np.concatenate([b for _, b in poses])
@@ -258,22 +254,23 @@ class VectorEnv:
     def _observe(self, x: np.ndarray, feet_contact: np.ndarray, R_shank, p_shank) -> dict:
         """What the Diagram's outputs read now, before this instant's tick."""
         R = rotations(x[:, 0:4])
-        w_B = _to_base(R, x[:, 19:22])
+        v_B, w_B = _to_base(R, x[:, 22:25]), _to_base(R, x[:, 19:22])
         q, qd = x[:, 7:19], x[:, 25:37]
         o_h = np.concatenate([R[:, 2, :], w_B, q - self._q_nominal, qd, self._q_des, self._command], axis=1)
         rows = [o_h]
         for i in range(HISTORY_LENGTH - 1):
             rows.append(np.where((i < self._filled)[:, None], self._history[:, i], rows[-1]))
         history = np.concatenate(rows, axis=1)
-        feet_W = self._feet(R_shank, p_shank)
+        foot_offset = np.einsum("klij,klj->kli", R_shank, self._foot_centers)  # shank origin -> foot centre, world
+        feet_W = p_shank + foot_offset
         feet_B_z = np.einsum("kji,klj->kli", R, feet_W - x[:, None, 4:7])[..., 2] - self._foot_radius[:, None]
         friction = self._lookup("friction", feet_W[..., :2])
-        parts = [_to_base(R, x[:, 22:25]), o_h, self._q_nominal, self._descriptor, feet_contact.astype(float),
+        parts = [v_B, o_h, self._q_nominal, self._descriptor, feet_contact.astype(float),
                  friction, feet_B_z, self._k_pd]
         if self.variant.critic_heightmap:
             parts.append(self._sensor.scan)
-        return {"x": x, "R": R, "o_h": o_h, "history": history, "critic": np.concatenate(parts, axis=1),
-                "contact": feet_contact}
+        return {"x": x, "R": R, "v_B": v_B, "w_B": w_B, "foot_offset": foot_offset, "o_h": o_h, "history": history,
+                "critic": np.concatenate(parts, axis=1), "contact": feet_contact}
 
     def refresh(self) -> None:
         """Recompute the observations at the current state (after resets)."""
@@ -368,28 +365,26 @@ class VectorEnv:
         feet, non_foot, self_pairs = self._contacts()
         R_shank, p_shank, w_shank, v_shank = self._shank_kinematics(velocities=True)
         obs = self._observe(x, feet, R_shank, p_shank)
-        terms = self._reward_terms(obs, R_shank, w_shank, v_shank)
+        terms = self._reward_terms(obs, w_shank, v_shank)
         terminated = (non_foot > 0) | (self_pairs > 0)
         causes = ["self_collision" if s else "non_foot_ground" if n else "" for s, n in zip(self_pairs, non_foot)]
         self._obs = obs
-        R = obs["R"]
-        v_B, w_B = _to_base(R, x[:, 22:25]), _to_base(R, x[:, 19:22])
         return VectorStep(
             actor_observation=actor_obs, action=action, reward_terms=terms, terminated=terminated,
             timed_out=~terminated & (self.episode_steps >= self.max_episode_steps), failed=np.zeros(K, bool),
-            command=self._command.copy(), base_lin_vel=v_B, base_yaw_rate=w_B[:, 2], termination_cause=causes)
+            command=self._command.copy(), base_lin_vel=obs["v_B"], base_yaw_rate=obs["w_B"][:, 2],
+            termination_cause=causes)
 
-    def _reward_terms(self, obs: dict, R_shank, w_shank, v_shank) -> np.ndarray:
+    def _reward_terms(self, obs: dict, w_shank, v_shank) -> np.ndarray:
         """RewardSystem.CalcRewardTerms for all K (weighted, dt-scaled; REWARD_TERMS order)."""
         x, R, contact = obs["x"], obs["R"], obs["contact"]
         q, qd = x[:, 7:19], x[:, 25:37]
         swing = swing_bookkeeping(contact, self._contact_prev > 0.5, self._swing, self.dt,
                                   self.weights.air_time_min_swing)
-        r = np.einsum("klij,klj->kli", R_shank, self._foot_centers)
-        foot_v = (v_shank + np.cross(w_shank, r))[..., :2]
+        foot_v = (v_shank + np.cross(w_shank, obs["foot_offset"]))[..., :2]  # velocity of each foot centre
         base_height = x[:, 6] - self._lookup("height", x[:, None, 4:6])[:, 0]
         inputs = RewardInputs.trusted(
-            command=self._command.copy(), base_lin_vel=_to_base(R, x[:, 22:25]), base_ang_vel=_to_base(R, x[:, 19:22]),
+            command=self._command.copy(), base_lin_vel=obs["v_B"], base_ang_vel=obs["w_B"],
             gravity_base=R[:, 2, :], base_height=base_height, nominal_height=self._nominal_height,
             q=q, q_nominal=self._q_nominal, qd=qd, qd_prev=self._qd_prev,
             tau=pd_torques(self._q_des, q, qd, self._kp, self._kd, self._tau_max),
