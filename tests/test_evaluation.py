@@ -202,3 +202,25 @@ def test_cli_evaluate_bad_input_exits_2(hold_pose, tmp_path, capsys, extra, mess
     code = main(["evaluate", "--checkpoint", str(hold_pose), "--protocol", "success", "--out", str(tmp_path),
                  "--segments", "1", "--seconds", "0.5", "--workers", "1", *extra])
     assert code == 2 and message in capsys.readouterr().err
+
+
+def test_wilson_interval_contains_the_rate_and_ends_at_0_and_1():
+    """At 0 and n successes the interval ends at 0 and 1 exactly (rounding left 1 - 1e-16 at 100 of 100,
+    and the SR* plot's error bar went negative)."""
+    from training.evaluation.metrics import wilson_interval
+
+    for n in range(1, 201):
+        assert wilson_interval(0, n)[0] == 0.0 and wilson_interval(n, n)[1] == 1.0
+        for k in range(n + 1):
+            low, high = wilson_interval(k, n)
+            assert 0.0 <= low <= k / n <= high <= 1.0
+
+
+def test_success_plot_of_perfect_and_zero_rates(tmp_path):
+    from training.evaluation.metrics import wilson_interval
+    from training.evaluation.plots import plot_success
+
+    rows = [{"robot": robot, "sr": k / 100, "sr_low": wilson_interval(k, 100)[0],
+             "sr_high": wilson_interval(k, 100)[1]} for robot, k in (("a1", 100), ("laikago", 0), ("anymal_c", 37))]
+    (path,) = plot_success(rows, tmp_path, "SR*")
+    assert path.read_bytes().startswith(PNG_MAGIC)
