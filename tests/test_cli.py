@@ -42,12 +42,18 @@ def test_simulate_without_arguments_runs_the_default_demo():
         return
     assert result["controller"] == f"moral_plus:{shipped_checkpoint('moral_plus')}"
     assert result["robot"] == "a1" and result["commands"] == "demo"
-    assert result["simulated_seconds"] == pytest.approx(16.0) and result["falls"] in (0, 1)
+    assert result["simulated_seconds"] == pytest.approx(16.0)
     phases = result["tracking"]["phases"]
     assert [p["name"] for p in phases] == ["stand", "forward", "lateral", "turn", "stop"]
     assert phases[1]["command"] == [0.6, 0.0, 0.0]
     for row in [result["tracking"], *phases]:
         assert all(row[f"rmse_{a}"] >= 0 for a in ("v_x", "v_y", "v_yaw"))
+    # The shipped controller walks the demo (deterministic: the policy mean, seed 0): it moves forward
+    # and turns at more than half the commanded rates, and stays up.
+    forward, turn = phases[1], phases[3]
+    assert result["falls"] == 0
+    assert forward["mean_velocity"][0] > 0.5 * forward["command"][0]
+    assert turn["mean_velocity"][2] > 0.5 * turn["command"][2]
 
 
 def test_simulate_standing_refuses_a_controller():

@@ -42,6 +42,8 @@ def run(args) -> int:
         raise ValueError(f"run_dir: {args.run_dir} is not a training run directory (no config.yaml)")
     variant = yaml.safe_load(config.read_text())["env"]["variant"]
     destination = args.to if args.to is not None else CHECKPOINTS_DIR / variant
+    if args.to is None and destination.is_relative_to(Path.cwd()):
+        destination = destination.relative_to(Path.cwd())  # the committed README and reports name it so
     if not args.evaluate and (args.segments is not None or args.seconds is not None or args.workers is not None):
         raise ValueError("--segments/--seconds/--workers: only with --evaluate")
     summary = export_run(args.run_dir, destination, args.iteration)
