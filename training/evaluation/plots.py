@@ -33,7 +33,7 @@ def plot_success(rows, out: Path, title: str) -> list[Path]:
     fig, ax = plt.subplots(figsize=(1.5 + 1.2 * len(rows), 3.2))
     robots = [r["robot"] for r in rows]
     sr = np.array([r["sr"] for r in rows])
-    err = np.clip(np.array([[r["sr"] - r["sr_low"], r["sr_high"] - r["sr"]] for r in rows]).T, 0.0, None)
+    err = np.array([[r["sr"] - r["sr_low"], r["sr_high"] - r["sr"]] for r in rows]).T
     ax.bar(robots, sr, yerr=err, capsize=4, color="tab:blue")
     ax.set_ylim(0, 1.05)
     ax.set_ylabel("SR*")
