@@ -6,11 +6,17 @@ Observations of a rollout (all unnormalised, as the LeafSystems produced them):
 - ``critic``: o^v, [v, o^h, q^n, o_m, contacts, mu, foot z, k_PD, (H)] (systems/privileged_observation.py);
 - ``history``: o^H, the estimator's input.
 
-During the update the v* and o_m* slices of o^a are recomputed by the current
-estimator from o^H, so the policy loss trains the estimator too; at the first
-epoch they equal what the worker executed (same weights), so the PPO ratio
-starts at 1. The auxiliary loss is MSE(v, v*) + MSE(o_m, o_m*) with the targets
-read from o^v.
+Two ways to train the estimator (``ppo.estimator_training``):
+
+- ``separate`` (the default): the actor reads o^a as stored, with the v* and o_m* the
+  rollout executed, so no policy gradient reaches the estimator; the auxiliary loss
+  alone trains it, with its own optimiser (training/ppo.py).
+- ``joint``: during the update the v* and o_m* slices of o^a are recomputed by the
+  current estimator from o^H, so the policy loss trains the estimator too; at the
+  first epoch they equal what the worker executed (same weights), so the PPO ratio
+  starts at 1.
+
+The auxiliary loss is MSE(v, v*) + MSE(o_m, o_m*) with the targets read from o^v.
 """
 
 from __future__ import annotations
@@ -30,9 +36,12 @@ CRITIC_DESCRIPTOR = slice(CRITIC_DESCRIPTOR_START, CRITIC_DESCRIPTOR_START + DES
 
 
 class ControllerPolicy(nn.Module):
-    def __init__(self, networks: ControllerNetworks):
+    def __init__(self, networks: ControllerNetworks, estimator_training: str = "separate"):
         super().__init__()
+        if estimator_training not in ("separate", "joint"):
+            raise ValueError(f"estimator_training: must be 'separate' or 'joint', got {estimator_training!r}")
         self.networks = networks
+        self.estimator_training = estimator_training
         layout = actor_observation_layout(networks.variant_name)
         self._velocity_slice = layout["velocity_estimate"]
         self._descriptor_slice = layout["morphology_estimate"]
@@ -48,7 +57,9 @@ class ControllerPolicy(nn.Module):
 
     def distribution(self, obs) -> torch.distributions.Normal:
         n = self.networks
-        mean = n.actor(n.actor_normalizer(self._actor_input(obs, self._estimate(obs))))
+        actor_input = obs["actor"] if self.estimator_training == "separate" else self._actor_input(
+            obs, self._estimate(obs))
+        mean = n.actor(n.actor_normalizer(actor_input))
         return torch.distributions.Normal(mean, n.actor.noise_std().expand_as(mean))
 
     def value(self, obs) -> torch.Tensor:
@@ -60,6 +71,9 @@ class ControllerPolicy(nn.Module):
         critic = obs["critic"]
         return (nn.functional.mse_loss(estimate[:, :VELOCITY_SIZE], critic[:, CRITIC_VELOCITY])
                 + nn.functional.mse_loss(estimate[:, VELOCITY_SIZE:], critic[:, CRITIC_DESCRIPTOR]))
+
+    def auxiliary_parameters(self):
+        return self.networks.estimator.parameters()
 
     def update_normalizers(self, obs) -> None:
         n = self.networks

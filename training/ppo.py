@@ -8,11 +8,14 @@ tests:
 - ``distribution(obs) -> torch.distributions.Normal`` (diagonal, per action dim)
 - ``value(obs) -> (B,)``
 - ``auxiliary_loss(obs) -> scalar or None`` (the estimator regression for our controllers)
+- ``auxiliary_parameters()``: the parameters only the auxiliary loss trains (the estimator; none
+  for a policy without one)
 - ``update_normalizers(obs)``, and ``parameters()``
 
 ``obs`` is a dict of named (B, ...) tensors. Loss (the paper's):
 ``beta * auxiliary + (1 - beta) * (surrogate + value_coef * value_loss - entropy_coef * entropy)``;
-without an auxiliary loss, just the bracket.
+without an auxiliary loss, just the bracket. ``estimator_training`` says how the gradients of that one
+loss reach the estimator (PPOConfig's field docstring).
 
 Two ways to fill the storage:
 - step by step (``act`` then ``process_env_step``), for environments living in this process;
@@ -66,6 +69,15 @@ class PPOConfig:
     """Global gradient-norm clip."""
     estimator_beta: float = 0.04
     """beta of beta * (MSE(v, v*) + MSE(o_m, o_m*)) + (1 - beta) * loss_pi."""
+    estimator_training: str = "separate"
+    """How that loss trains the estimator. 'separate': the actor reads the estimates the rollout
+    executed (no policy gradient into the estimator), and the estimator's own Adam steps at the fixed
+    estimator_learning_rate on the regression term alone. 'joint': one Adam at the KL-adapted learning
+    rate, and the policy loss flows through re-computed estimates into the estimator too (the MorAL+
+    stages 1-10 trained so; with a KL-limited rate of 2e-5 the estimator hardly regressed: v* erred by
+    0.2-0.4 m/s, about the speeds' own spread, docs/training.md)."""
+    estimator_learning_rate: float = 1e-3
+    """Adam learning rate of the estimator under estimator_training 'separate', in (0, 1)."""
 
     def __post_init__(self):
         checks = {
@@ -78,6 +90,7 @@ class PPOConfig:
             "min_learning_rate": (0 < self.min_learning_rate <= self.learning_rate, "(0, learning_rate]"),
             "max_learning_rate": (self.learning_rate <= self.max_learning_rate < 1, "[learning_rate, 1)"),
             "max_grad_norm": (self.max_grad_norm > 0, "> 0"), "estimator_beta": (0 <= self.estimator_beta <= 1, "[0, 1]"),
+            "estimator_learning_rate": (0 < self.estimator_learning_rate < 1, "(0, 1)"),
         }
         for name, (ok, allowed) in checks.items():
             value = getattr(self, name)
@@ -85,6 +98,8 @@ class PPOConfig:
                 raise ValueError(f"ppo.{name}: must be {allowed}, got {value!r}")
         if self.schedule not in ("adaptive", "fixed"):
             raise ValueError(f"ppo.schedule: must be 'adaptive' or 'fixed', got {self.schedule!r}")
+        if self.estimator_training not in ("separate", "joint"):
+            raise ValueError(f"ppo.estimator_training: must be 'separate' or 'joint', got {self.estimator_training!r}")
 
 
 class PPO:
@@ -92,7 +107,19 @@ class PPO:
         self.policy = policy
         self.config = PPOConfig() if config is None else config
         self.learning_rate = self.config.learning_rate
-        self.optimizer = torch.optim.Adam(self.policy.parameters(), lr=self.learning_rate)
+        policy_mode = getattr(policy, "estimator_training", self.config.estimator_training)
+        if policy_mode != self.config.estimator_training:
+            raise ValueError(f"ppo.estimator_training is {self.config.estimator_training!r} but the policy's "
+                             f"actor reads its estimates the {policy_mode!r} way")
+        # 'separate': the estimator's parameters get their own optimiser at a fixed rate; the KL rule
+        # below then only sets the actor-critic's.
+        auxiliary = list(policy.auxiliary_parameters()) if self.config.estimator_training == "separate" else []
+        ids = {id(p) for p in auxiliary}
+        self._main_parameters = [p for p in self.policy.parameters() if id(p) not in ids]
+        self._auxiliary_parameters = auxiliary
+        self.optimizer = torch.optim.Adam(self._main_parameters, lr=self.learning_rate)
+        self.estimator_optimizer = (torch.optim.Adam(auxiliary, lr=self.config.estimator_learning_rate)
+                                    if auxiliary else None)
         self.generator = torch.Generator().manual_seed(int(seed))  # action noise and mini-batch order
         self.storage: RolloutStorage | None = None
         self._pending: dict | None = None
@@ -206,9 +233,14 @@ class PPO:
             loss = loss_pi if auxiliary is None else c.estimator_beta * auxiliary + (1 - c.estimator_beta) * loss_pi
 
             self.optimizer.zero_grad()
+            if self.estimator_optimizer is not None:
+                self.estimator_optimizer.zero_grad()
             loss.backward()
-            nn.utils.clip_grad_norm_(self.policy.parameters(), c.max_grad_norm)
+            nn.utils.clip_grad_norm_(self._main_parameters, c.max_grad_norm)
             self.optimizer.step()
+            if self.estimator_optimizer is not None:
+                nn.utils.clip_grad_norm_(self._auxiliary_parameters, c.max_grad_norm)
+                self.estimator_optimizer.step()
 
             sums["surrogate"] += surrogate.item()
             sums["value"] += value_loss.item()
@@ -222,11 +254,20 @@ class PPO:
         return out
 
     def state_dict(self) -> dict:
-        return {"optimizer": self.optimizer.state_dict(), "learning_rate": self.learning_rate,
-                "generator": self.generator.get_state()}
+        state = {"optimizer": self.optimizer.state_dict(), "learning_rate": self.learning_rate,
+                 "generator": self.generator.get_state()}
+        if self.estimator_optimizer is not None:
+            state["estimator_optimizer"] = self.estimator_optimizer.state_dict()
+        return state
 
     def load_state_dict(self, state: dict) -> None:
+        if ("estimator_optimizer" in state) != (self.estimator_optimizer is not None):
+            saved = "separate" if "estimator_optimizer" in state else "joint"
+            raise ValueError(f"ppo.estimator_training: the saved optimiser state is of a '{saved}' run, this run "
+                             f"is '{self.config.estimator_training}'; resume with the run's own setting")
         self.optimizer.load_state_dict(state["optimizer"])
+        if self.estimator_optimizer is not None:
+            self.estimator_optimizer.load_state_dict(state["estimator_optimizer"])
         self.learning_rate = float(state["learning_rate"])
         for group in self.optimizer.param_groups:
             group["lr"] = self.learning_rate
@@ -267,6 +308,9 @@ class MlpActorCritic(nn.Module):
 
     def auxiliary_loss(self, obs):
         return None
+
+    def auxiliary_parameters(self):
+        return []
 
     def update_normalizers(self, obs) -> None:
         pass

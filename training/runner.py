@@ -90,7 +90,7 @@ class Runner:
         self.networks = make_networks(config.env.variant, r.seed,
                                       NetworkConfig(action_std=r.action_std, learn_action_std=r.learn_action_std))
         self.networks.train()
-        self.policy = ControllerPolicy(self.networks)
+        self.policy = ControllerPolicy(self.networks, config.ppo.estimator_training)
         self.ppo = PPO(self.policy, config.ppo, seed=r.seed)
         self.num_envs, self.steps = r.num_envs, r.steps_per_env
         self.dt = config.env.simulation.control_period

@@ -15,3 +15,4 @@ runner:
   keep_checkpoints: 3
 ppo:
   num_mini_batches: 4
+  estimator_training: joint  # as it ran (before the 'separate' default, training/ppo.py)

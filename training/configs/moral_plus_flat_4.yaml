@@ -24,6 +24,7 @@ rewards:
   only_positive_rewards: false
 ppo:
   num_mini_batches: 4
+  estimator_training: joint  # as it ran (before the 'separate' default, training/ppo.py)
   learning_rate: 1.0e-4
 penalty_curriculum:
   initial_penalty_scale: 0.5

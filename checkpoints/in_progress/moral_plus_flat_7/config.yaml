@@ -40,6 +40,8 @@ ppo:
   max_learning_rate: 0.01
   max_grad_norm: 1.0
   estimator_beta: 0.04
+  estimator_training: joint
+  estimator_learning_rate: 0.001
 runner:
   num_envs: 512
   steps_per_env: 32
