@@ -345,6 +345,20 @@ def test_stored_observations_are_what_the_controller_saw():
     assert np.abs(actor[:, layout["morphology_estimate"]] - estimate[:, 3:]).max() < 1e-4
 
 
+def test_estimator_errors_compare_the_estimate_the_actor_read_with_the_true_velocity():
+    from systems.policy import actor_observation_layout
+    from training.metrics import estimator_errors
+
+    actor, critic = torch.zeros(2, 4, 77), torch.zeros(2, 4, 221)
+    slot = actor_observation_layout("moral_plus")["velocity_estimate"]
+    critic[..., 0:3] = torch.tensor([0.5, -0.2, 0.0])
+    actor[..., slot] = torch.tensor([0.5, -0.2, 0.0])
+    actor[0, :, slot.start] = 0.9  # half the steps 0.4 m/s off in x
+    errors = estimator_errors(actor, critic, "moral_plus")
+    assert errors["estimator/velocity_rmse_x"] == pytest.approx(0.4 / 2**0.5)
+    assert errors["estimator/velocity_rmse_y"] == errors["estimator/velocity_rmse_z"] == 0.0
+
+
 def test_speed_ratios_measure_achieved_fraction_of_the_command():
     from systems.policy import actor_observation_layout
     from training.metrics import speed_ratios

@@ -2,6 +2,8 @@
 
 - ``tracking/planar_speed_ratio``, ``tracking/yaw_rate_ratio`` (:func:`speed_ratios`): how much of
   the commanded motion is achieved; the number that says a policy walks.
+- ``estimator/velocity_rmse_{x,y,z}`` (:func:`estimator_errors`): how far the v* the actor read was
+  from the true base velocity; the actor's only velocity feedback.
 - ``reward/alive_return`` (:func:`alive_return`): what staying alive is worth at the current
   per-step reward, against the one-off termination penalty.
 """
@@ -46,6 +48,16 @@ def speed_ratios(actor: torch.Tensor, critic: torch.Tensor, variant_name: str,
         if keep.any():
             out["tracking/yaw_rate_ratio" + suffix] = float((omega[keep, 2] / command[keep, 2]).mean())
     return out
+
+
+def estimator_errors(actor: torch.Tensor, critic: torch.Tensor, variant_name: str) -> dict:
+    """RMS error of the velocity estimate v* the actor read (its o^a) against the true base velocity
+    v (o^v) over every step of the batch, per base-frame axis, m/s."""
+    from systems.policy import actor_observation_layout
+
+    estimate = actor[..., actor_observation_layout(variant_name)["velocity_estimate"]].reshape(-1, 3)
+    rmse = (estimate - critic[..., CRITIC_VELOCITY].reshape(-1, 3)).pow(2).mean(0).sqrt()
+    return {f"estimator/velocity_rmse_{axis}": float(e) for axis, e in zip("xyz", rmse)}
 
 
 def robot_groups(robot_ids: torch.Tensor, snapshot: dict) -> dict[str, torch.Tensor]:

@@ -46,7 +46,7 @@ from training.config import TrainConfig, config_to_dict, load_config, save_confi
 from training.controller_policy import ControllerPolicy
 from training.curriculum import RobotCurriculum, TerrainCurriculum, TrackingScores
 from training.env import TERMINATION_CAUSES
-from training.metrics import alive_return, robot_groups, speed_ratios
+from training.metrics import alive_return, estimator_errors, robot_groups, speed_ratios
 from training.pool import make_pool
 from training.ppo import PPO
 from training.worker import RolloutRequest, WorkerSpec
@@ -228,8 +228,9 @@ class Runner:
         alive = rewards[~early]
         out["reward/alive_return"] = alive_return(float(alive.double().mean()) if alive.numel() else 0.0,
                                                   self.config.ppo.gamma)
-        out.update(speed_ratios(cat("actor").double(), cat("critic").double(), self.config.env.variant,
-                                robot_groups(cat("robot_ids"), snapshot)))
+        actor, critic, variant = cat("actor").double(), cat("critic").double(), self.config.env.variant
+        out.update(speed_ratios(actor, critic, variant, robot_groups(cat("robot_ids"), snapshot)))
+        out.update(estimator_errors(actor, critic, variant))
         episodes = [e for r in results for e in r.episodes]
         out["episode/count"] = len(episodes)
         if episodes:
