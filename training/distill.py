@@ -143,8 +143,8 @@ def distill(teacher_checkpoint, train_config: TrainConfig, run_dir, config: Dist
     student = copy.deepcopy(teacher)
     (run_dir / "checkpoints").mkdir(parents=True, exist_ok=True)
     env_config = dataclasses.replace(train_config, name=f"{train_config.name}_distill", runner=dataclasses.replace(
-        train_config.runner, num_envs=config.num_envs, steps_per_env=config.steps_per_env,
-        init_checkpoint=str(teacher_checkpoint), iterations=config.rounds))
+        train_config.runner, num_envs=config.num_envs, steps_per_env=config.steps_per_env, workers=1,
+        init_checkpoint=str(teacher_checkpoint), iterations=config.rounds))  # one process rolls out
     save_config(env_config, run_dir / "config.yaml")
     (run_dir / "distill.yaml").write_text(yaml.safe_dump(dataclasses.asdict(config), sort_keys=False))
     worker = VectorRolloutWorker(WorkerSpec(config_to_dict(env_config), 0, config.num_envs, seed=config.seed))

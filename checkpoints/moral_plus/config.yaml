@@ -1,4 +1,4 @@
-name: moral_plus_flat_9
+name: moral_plus_flat_12
 env:
   variant: moral_plus
   robots: [a1, aliengo, anymal_b, anymal_c]
@@ -17,7 +17,7 @@ env:
     v_x_max: 1.0
     v_y_max: 0.75
     omega_z_max: 1.5
-    range_fraction: 0.8
+    range_fraction: 1.0
     zero_fraction: 0.1
     resample_period: 4.0
   joint_controller: plant_pd
@@ -40,7 +40,7 @@ ppo:
   max_learning_rate: 0.01
   max_grad_norm: 1.0
   estimator_beta: 0.04
-  estimator_training: joint
+  estimator_training: separate
   estimator_learning_rate: 0.001
 runner:
   num_envs: 512
@@ -56,7 +56,7 @@ runner:
   learn_action_std: false
   worker_timeout_s: 900.0
   max_worker_restarts: 20
-  init_checkpoint: checkpoints/in_progress/moral_plus_flat_8/checkpoints/model_000220.pt
+  init_checkpoint: checkpoints/in_progress/moral_plus_distill/checkpoints/model_000006.pt
   tensorboard: true
   progress: true
 rewards:

@@ -46,7 +46,7 @@ runner:
   num_envs: 128
   steps_per_env: 250
   iterations: 6
-  workers: 2
+  workers: 1
   backend: process
   ray_address: ''
   seed: 0
