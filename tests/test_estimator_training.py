@@ -113,3 +113,23 @@ def test_a_policy_and_a_config_that_disagree_are_refused():
 def test_estimator_training_config_errors_name_the_field(field, value, allowed):
     with pytest.raises(ValueError, match=f"ppo.{field}: must be {allowed}"):
         dataclasses.replace(PPOConfig(), **{field: value})
+
+
+def _fresh_separate_run(tmp_path, **ppo):
+    from training.config import load_config
+    from training.runner import Runner
+
+    c = load_config("training/configs/moral_blind_flat.yaml")
+    c = dataclasses.replace(c, runner=dataclasses.replace(c.runner, num_envs=32, progress=False),
+                            ppo=dataclasses.replace(c.ppo, **ppo))
+    with Runner(c, tmp_path / "run", log=lambda m: None) as runner:
+        for _ in range(3):
+            runner.iterate()
+        return runner.networks
+
+
+def test_a_fresh_run_with_the_estimator_trained_apart_stays_finite(tmp_path):
+    """Regression: at estimator_learning_rate 1e-3 a fresh moral_blind_flat run's second update
+    overflowed (the estimator's o_m* outran the actor's normaliser); the default must train."""
+    networks = _fresh_separate_run(tmp_path)
+    assert all(torch.isfinite(v).all() for v in networks.state_dict().values())

@@ -76,8 +76,12 @@ class PPOConfig:
     rate, and the policy loss flows through re-computed estimates into the estimator too (the MorAL+
     stages 1-10 trained so; with a KL-limited rate of 2e-5 the estimator hardly regressed: v* erred by
     0.2-0.4 m/s, about the speeds' own spread, docs/training.md)."""
-    estimator_learning_rate: float = 1e-3
-    """Adam learning rate of the estimator under estimator_training 'separate', in (0, 1)."""
+    estimator_learning_rate: float = 1e-4
+    """Adam learning rate of the estimator under estimator_training 'separate', in (0, 1). A fresh
+    estimator's outputs travel from about 0 to their targets (base masses up to 26 kg), and the actor's
+    normaliser, fitted to the earlier outputs, turns a fast move into inputs of hundreds of standard
+    deviations: at 1e-3 a fresh run's update overflowed in its second iteration. From a trained
+    estimator 1e-3 is safe (MorAL+ stage 12)."""
 
     def __post_init__(self):
         checks = {
