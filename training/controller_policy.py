@@ -35,6 +35,16 @@ CRITIC_DESCRIPTOR_START = VELOCITY_SIZE + PROPRIO_OBS_SIZE + NUM_JOINTS
 CRITIC_DESCRIPTOR = slice(CRITIC_DESCRIPTOR_START, CRITIC_DESCRIPTOR_START + DESCRIPTOR_SIZE)
 
 
+def with_estimates(actor_obs: torch.Tensor, estimate: torch.Tensor, variant: str) -> torch.Tensor:
+    """o^a with its v* and o_m* slices replaced by `estimate` ([v*, o_m*], the estimator's output);
+    differentiable in `estimate`."""
+    layout = actor_observation_layout(variant)
+    out = actor_obs.clone()
+    out[:, layout["velocity_estimate"]] = estimate[:, :VELOCITY_SIZE]
+    out[:, layout["morphology_estimate"]] = estimate[:, VELOCITY_SIZE:]
+    return out
+
+
 class ControllerPolicy(nn.Module):
     def __init__(self, networks: ControllerNetworks, estimator_training: str = "separate"):
         super().__init__()
@@ -42,23 +52,15 @@ class ControllerPolicy(nn.Module):
             raise ValueError(f"estimator_training: must be 'separate' or 'joint', got {estimator_training!r}")
         self.networks = networks
         self.estimator_training = estimator_training
-        layout = actor_observation_layout(networks.variant_name)
-        self._velocity_slice = layout["velocity_estimate"]
-        self._descriptor_slice = layout["morphology_estimate"]
 
     def _estimate(self, obs) -> torch.Tensor:
         n = self.networks
         return n.estimator(n.estimator_normalizer(obs["history"]))
 
-    def _actor_input(self, obs, estimate: torch.Tensor) -> torch.Tensor:
-        actor = obs["actor"]
-        return torch.cat([estimate[:, :VELOCITY_SIZE], actor[:, self._velocity_slice.stop:self._descriptor_slice.start],
-                          estimate[:, VELOCITY_SIZE:], actor[:, self._descriptor_slice.stop:]], dim=1)
-
     def distribution(self, obs) -> torch.distributions.Normal:
         n = self.networks
-        actor_input = obs["actor"] if self.estimator_training == "separate" else self._actor_input(
-            obs, self._estimate(obs))
+        actor_input = obs["actor"] if self.estimator_training == "separate" else with_estimates(
+            obs["actor"], self._estimate(obs), n.variant_name)
         mean = n.actor(n.actor_normalizer(actor_input))
         return torch.distributions.Normal(mean, n.actor.noise_std().expand_as(mean))
 

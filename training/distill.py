@@ -35,14 +35,12 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
 import torch
 import yaml
 
 from systems.checkpoint import load_checkpoint, save_checkpoint
-from systems.policy import actor_observation_layout
 from training.config import TrainConfig, config_to_dict, save_config
-from training.controller_policy import CRITIC_DESCRIPTOR, CRITIC_VELOCITY
+from training.controller_policy import CRITIC_DESCRIPTOR, CRITIC_VELOCITY, with_estimates
 from training.metrics import estimator_errors, speed_ratios
 
 
@@ -76,19 +74,10 @@ class DistillConfig:
             raise ValueError(f"distill.seed: must be an integer >= 0, got {self.seed!r}")
 
 
-def with_estimates(actor_obs: torch.Tensor, estimate: torch.Tensor, variant: str) -> torch.Tensor:
-    """o^a with its v* and o_m* slices replaced by `estimate` ([v*, o_m*], the estimator's output)."""
-    layout = actor_observation_layout(variant)
-    out = actor_obs.clone()
-    out[:, layout["velocity_estimate"]] = estimate[:, :3]
-    out[:, layout["morphology_estimate"]] = estimate[:, 3:]
-    return out
-
-
 def _fit(module, inputs, targets, config: DistillConfig, generator: torch.Generator) -> float:
     """`epochs` passes of MSE regression of module(inputs) on targets; the last pass's mean loss."""
     optimizer = torch.optim.Adam(module.parameters(), lr=config.learning_rate)
-    n, loss_sum, batches = len(inputs), 0.0, 0
+    n = len(inputs)
     for _ in range(config.epochs):
         order, loss_sum, batches = torch.randperm(n, generator=generator), 0.0, 0
         for start in range(0, n, config.mini_batch_size):
@@ -98,26 +87,14 @@ def _fit(module, inputs, targets, config: DistillConfig, generator: torch.Genera
             loss.backward()
             optimizer.step()
             loss_sum, batches = loss_sum + loss.item(), batches + 1
-    return loss_sum / max(batches, 1)
+    return loss_sum / batches
 
 
 def _snapshot(config: TrainConfig, seed: int) -> dict:
-    """What the rollouts draw from: a fresh robot curriculum's configurations and the terrain curriculum's."""
-    from diagrams.admission import stand_test
-    from training.curriculum import RobotCurriculum, TerrainCurriculum
+    """What the rollouts draw from: the configurations of a fresh run's robot and terrain curricula."""
+    from training.worker import curriculum_snapshot, make_curricula
 
-    robots = list(config.env.robots)
-    admit = (lambda m: not stand_test(m).fell) if config.env.admission else None
-    rc = RobotCurriculum(robots, config.robot_curriculum, np.random.default_rng([seed, 2]), admit=admit)
-    tc = TerrainCurriculum(robots, config.terrain_curriculum, np.random.default_rng([seed, 3]))
-    snapshot = {"robots": {}, "terrains": {}}
-    for robot, pf in rc.filters.items():
-        snapshot["robots"][robot] = [(int(pf.particle_id(s)), rc.morphology(robot, s)) for s in range(pf.num_particles)]
-        snapshot["terrains"][robot] = {
-            kind: [(int(tc.filters[(robot, kind)].particle_id(s)), tc.config_for(robot, kind, s))
-                   for s in range(tc.filters[(robot, kind)].num_particles)]
-            for kind in config.env.terrain_kinds}
-    return snapshot
+    return curriculum_snapshot(*make_curricula(config, seed), config.env.terrain_kinds)
 
 
 def distill(teacher_checkpoint, train_config: TrainConfig, run_dir, config: DistillConfig | None = None,
@@ -169,20 +146,17 @@ def distill(teacher_checkpoint, train_config: TrainConfig, run_dir, config: Dist
         row = {"iteration": round_, "distill/behaviour": "teacher" if round_ == 1 else "student",
                "distill/action_rmse": action_rmse,
                "episode/fell": int(sum(e["terminated"] for e in result.episodes))}
-        row.update(speed_ratios(torch.from_numpy(result.actor).double(), torch.from_numpy(result.critic).double(),
-                                variant))
+        row.update(speed_ratios(actor.double(), critic.double(), variant))
         row.update(estimator_errors(actor, critic, variant))
         for key, value in (("history", history), ("actor", actor), ("critic", critic), ("label", label)):
             data[key].append(value)
         H, A, C, Y = (torch.cat(data[k]) for k in ("history", "actor", "critic", "label"))
         targets = torch.cat([C[:, CRITIC_VELOCITY], C[:, CRITIC_DESCRIPTOR]], dim=1)
-        norm = student.estimator_normalizer
-        student.train()
-        row["distill/estimator_loss"] = _fit(student.estimator, norm(H), targets, config, generator)
+        row["distill/estimator_loss"] = _fit(student.estimator, student.estimator_normalizer(H), targets, config,
+                                             generator)
         with torch.no_grad():  # the estimates the student's actor will read, from its new estimator
             inputs = student.actor_normalizer(with_estimates(A, student.estimate(H), variant))
         row["distill/action_loss"] = _fit(student.actor.mlp, inputs, Y, config, generator)
-        student.eval()
         row["distill/samples"] = len(H)
         row["time/iteration_s"] = time.perf_counter() - start
         save_checkpoint(run_dir / "checkpoints" / f"model_{round_:06d}.pt", student, config_to_dict(env_config),

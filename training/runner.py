@@ -37,19 +37,18 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from diagrams.admission import stand_test
 from diagrams.commands.output import to_plain
 from systems.checkpoint import atomic_torch_save, load_checkpoint, save_checkpoint
 from systems.networks import NetworkConfig, make_networks
 from systems.reward_terms import REWARD_TERMS
 from training.config import TrainConfig, config_to_dict, load_config, save_config
 from training.controller_policy import ControllerPolicy
-from training.curriculum import RobotCurriculum, TerrainCurriculum, TrackingScores
+from training.curriculum import TrackingScores
 from training.env import TERMINATION_CAUSES
 from training.metrics import alive_return, estimator_errors, robot_groups, speed_ratios
 from training.pool import make_pool
 from training.ppo import PPO
-from training.worker import RolloutRequest, WorkerSpec
+from training.worker import RolloutRequest, WorkerSpec, curriculum_snapshot, make_curricula
 
 HISTORY_SIZE = 270
 
@@ -96,12 +95,7 @@ class Runner:
         self.dt = config.env.simulation.control_period
         self.iteration = 0
         self.rng = np.random.default_rng([r.seed, 1])
-        admit = self._admit if config.env.admission else None
-        robots = list(config.env.robots)
-        self.robot_curriculum = RobotCurriculum(robots, config.robot_curriculum, np.random.default_rng([r.seed, 2]),
-                                                admit=admit)
-        self.terrain_curriculum = TerrainCurriculum(robots, config.terrain_curriculum,
-                                                    np.random.default_rng([r.seed, 3]))
+        self.robot_curriculum, self.terrain_curriculum = make_curricula(config, r.seed)
         self.robot_scores, self.terrain_scores = TrackingScores(), TrackingScores()
         self.seconds_since_curriculum_update = 0.0
         self.curriculum_updates = 0
@@ -125,22 +119,9 @@ class Runner:
             self._writer = SummaryWriter(str(self.run_dir / "tensorboard"))
 
     # --- curricula ----------------------------------------------------------------------------
-    @staticmethod
-    def _admit(morphology) -> bool:
-        return not stand_test(morphology).fell
-
     def curriculum_snapshot(self) -> dict:
         """What the workers draw from: every live configuration with its id."""
-        robots, terrains = {}, {}
-        for robot, pf in self.robot_curriculum.filters.items():
-            robots[robot] = [(int(pf.particle_id(s)), self.robot_curriculum.morphology(robot, s))
-                             for s in range(pf.num_particles)]
-            terrains[robot] = {}
-            for kind in self.config.env.terrain_kinds:
-                tf = self.terrain_curriculum.filters[(robot, kind)]
-                terrains[robot][kind] = [(int(tf.particle_id(s)), self.terrain_curriculum.config_for(robot, kind, s))
-                                         for s in range(tf.num_particles)]
-        return {"robots": robots, "terrains": terrains}
+        return curriculum_snapshot(self.robot_curriculum, self.terrain_curriculum, self.config.env.terrain_kinds)
 
     # --- one iteration ------------------------------------------------------------------------
     def _event(self, message: str) -> None:

@@ -23,11 +23,12 @@ from dataclasses import dataclass, field
 import numpy as np
 import torch
 
+from diagrams.admission import stand_test
 from models.terrain.factory import KIND_PROBABILITIES, terrain_from_config
 from systems.networks import NetworkConfig, make_networks
 from systems.reward_terms import REWARD_TERMS, total_reward
 from training.config import config_from_dict
-from training.curriculum import tracking_indicators
+from training.curriculum import RobotCurriculum, TerrainCurriculum, tracking_indicators
 from training.env import EnvSlot, World
 
 
@@ -87,6 +88,29 @@ def draw_world(rng: np.random.Generator, curriculum: dict, kinds: list, kind_p: 
     terrains = curriculum["terrains"][robot][kind]
     terrain_id, terrain_config = terrains[int(rng.integers(len(terrains)))]
     return World(robot, int(robot_id), morphology, kind, int(terrain_id), terrain_from_config(kind, terrain_config))
+
+
+def make_curricula(config, seed: int) -> tuple:
+    """A run's fresh (RobotCurriculum, TerrainCurriculum); robots are admitted by the stand test when
+    env.admission."""
+    admit = (lambda m: not stand_test(m).fell) if config.env.admission else None
+    robots = list(config.env.robots)
+    return (RobotCurriculum(robots, config.robot_curriculum, np.random.default_rng([seed, 2]), admit=admit),
+            TerrainCurriculum(robots, config.terrain_curriculum, np.random.default_rng([seed, 3])))
+
+
+def curriculum_snapshot(robot_curriculum, terrain_curriculum, kinds) -> dict:
+    """Every live configuration of the curricula with its id, as RolloutRequest.curriculum holds them."""
+    robots, terrains = {}, {}
+    for robot, pf in robot_curriculum.filters.items():
+        robots[robot] = [(int(pf.particle_id(s)), robot_curriculum.morphology(robot, s))
+                         for s in range(pf.num_particles)]
+        terrains[robot] = {}
+        for kind in kinds:
+            tf = terrain_curriculum.filters[(robot, kind)]
+            terrains[robot][kind] = [(int(tf.particle_id(s)), terrain_curriculum.config_for(robot, kind, s))
+                                     for s in range(tf.num_particles)]
+    return {"robots": robots, "terrains": terrains}
 
 
 def empty_rollout(T: int, K: int, actor_size: int, critic_size: int) -> dict:
