@@ -308,7 +308,7 @@ def test_ray_backend_joins_an_existing_cluster(tmp_path):
     env = {**os.environ, "RAY_USAGE_STATS_ENABLED": "0"}
     started = subprocess.run([ray_cli, "start", "--head", "--num-cpus", "2", "--port", str(port),
                               "--include-dashboard=false", "--disable-usage-stats"],
-                             capture_output=True, text=True, env=env, timeout=120)
+                             capture_output=True, text=True, env=env, timeout=120, check=False)
     if started.returncode != 0:
         pytest.skip(f"could not start a Ray head here: {started.stderr.strip()[-300:]}")
     try:
@@ -320,7 +320,7 @@ def test_ray_backend_joins_an_existing_cluster(tmp_path):
             import ray
             assert ray.get_runtime_context().gcs_address.endswith(f":{port}")  # the cluster we started
     finally:
-        subprocess.run([ray_cli, "stop", "--force"], capture_output=True, env=env, timeout=120)
+        subprocess.run([ray_cli, "stop", "--force"], capture_output=True, env=env, timeout=120, check=False)
 
 
 def test_stored_observations_are_what_the_controller_saw():
@@ -439,3 +439,55 @@ def test_alive_return_and_the_falling_pays_event(tmp_path):
     events = [json.loads(line)["message"] for line in (tmp_path / "run" / "events.jsonl").read_text().splitlines()]
     assert len(events) == 2 and all("falling pays" in e for e in events)
     assert "-1.500" in events[0] and "-0.2" in events[0]
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+def test_a_background_run_stops_after_its_iteration_with_a_checkpoint(tmp_path, signum):
+    """`nohup ppal train ... &` starts with SIGINT ignored (as a shell starts a background job); SIGINT and
+    SIGTERM must still stop it after the iteration under way, checkpoint that iteration, and leave no
+    worker behind."""
+    import subprocess
+    import sys
+    import time
+
+    smoke = named_config("smoke")
+    config = dataclasses.replace(smoke, runner=dataclasses.replace(smoke.runner, iterations=200,
+                                                                   checkpoint_every=1000))
+    (tmp_path / "c.yaml").write_text(dump_config(config))
+    run_dir = tmp_path / "run"
+    process = subprocess.Popen(
+        [sys.executable, "-c", ("import signal, sys; signal.signal(signal.SIGINT, signal.SIG_IGN); "
+                                "from diagrams.cli import main; sys.exit(main(sys.argv[1:]))"),  # as after `&`
+         "train", "--config", str(tmp_path / "c.yaml"), "--run-dir", str(run_dir), "--json"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 300
+        while not ((run_dir / "metrics.jsonl").exists() and _metrics(run_dir)):
+            assert process.poll() is None and time.monotonic() < deadline, process.stderr.read()
+            time.sleep(0.2)
+        process.send_signal(signum)
+        out, err = process.communicate(timeout=300)
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+    assert process.returncode == 0, err
+    result = json.loads(out)
+    stopped_at = result["iterations"]
+    assert result["interrupted"] is True and 1 <= stopped_at < 200
+    assert f"{signal.Signals(signum).name}: stopping after iteration" in err
+    # The iteration under way was finished, recorded and checkpointed (checkpoint_every would not have).
+    assert [m["iteration"] for m in _metrics(run_dir)] == list(range(1, stopped_at + 1))
+    assert latest_checkpoint(run_dir) == stopped_at
+    assert result["checkpoint"].endswith(f"model_{stopped_at:06d}.pt")
+    # No worker outlived the trainer: its process group empties (the forkserver follows within seconds).
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline:
+        try:
+            os.killpg(process.pid, 0)
+        except ProcessLookupError:
+            break
+        time.sleep(0.2)
+    else:
+        left = subprocess.run(["ps", "-o", "pid,args", "-g", str(process.pid)], capture_output=True, text=True,
+                              check=False)
+        pytest.fail(f"processes left behind:\n{left.stdout}")

@@ -11,6 +11,7 @@ give up with an error.
 
 import multiprocessing as mp
 import os
+import signal
 import time
 import traceback
 from dataclasses import replace
@@ -26,6 +27,9 @@ class WorkerFailed(RuntimeError):
 
 def _worker_main(connection, spec: WorkerSpec) -> None:
     # One BLAS thread per worker comes from the environment it was started in (training/processes.py).
+    # Ctrl-C reaches the whole process group; the trainer decides when to stop (after its iteration,
+    # training/commands/train.py), so a worker must not die in the middle of that iteration's rollout.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
         try:
             worker = worker_class(spec)(spec)

@@ -94,6 +94,7 @@ class Runner:
         self.num_envs, self.steps = r.num_envs, r.steps_per_env
         self.dt = config.env.simulation.control_period
         self.iteration = 0
+        self.stop_requested = False  # set by request_stop(), e.g. from a signal handler
         self.rng = np.random.default_rng([r.seed, 1])
         self.robot_curriculum, self.terrain_curriculum = make_curricula(config, r.seed)
         self.robot_scores, self.terrain_scores = TrackingScores(), TrackingScores()
@@ -242,8 +243,14 @@ class Runner:
                         "(rewards.only_positive_rewards)")
         self._falling_pays = pays
 
+    def request_stop(self) -> None:
+        """Stop `train` after the iteration under way, with a checkpoint of it (safe from a signal
+        handler: it only sets a flag, so no update is cut in half)."""
+        self.stop_requested = True
+
     def train(self, iterations: int | None = None, after_dispatch=None) -> dict:
-        """Run up to `iterations` (default: runner.iterations) in total; returns the final summary."""
+        """Run up to `iterations` (default: runner.iterations) in total, or until `request_stop`;
+        returns the final summary (``interrupted`` says which)."""
         target = self.config.runner.iterations if iterations is None else int(iterations)
         progress = None
         if self.config.runner.progress:
@@ -251,11 +258,12 @@ class Runner:
             progress = tqdm(total=target, initial=self.iteration, unit="it", dynamic_ncols=True, desc="ppal train")
         stats, start = {}, time.perf_counter()
         try:
-            while self.iteration < target:
+            while self.iteration < target and not self.stop_requested:
                 stats = self.iterate(after_dispatch)
                 self._write_metrics(stats)
                 self._warn_if_falling_pays(stats)
-                if self.iteration % self.config.runner.checkpoint_every == 0 or self.iteration == target:
+                if (self.iteration % self.config.runner.checkpoint_every == 0 or self.iteration == target
+                        or self.stop_requested):
                     self.save()
                 if progress is not None:
                     progress.set_postfix(reward=f"{stats['reward/total_per_step']:.3f}",
@@ -267,7 +275,7 @@ class Runner:
         return {"iterations": self.iteration, "wall_s": time.perf_counter() - start, "run_dir": str(self.run_dir),
                 "checkpoint": str(self.checkpoint_dir / f"model_{self.iteration:06d}.pt")
                 if latest_checkpoint(self.run_dir) == self.iteration else None,
-                "worker_replacements": self.pool.restarts, "last": stats}
+                "worker_replacements": self.pool.restarts, "last": stats, "interrupted": self.stop_requested}
 
     def _write_metrics(self, stats: dict) -> None:
         with open(self.run_dir / "metrics.jsonl", "a") as f:

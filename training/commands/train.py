@@ -5,11 +5,14 @@ moral_plus, ppal, smoke) or a YAML file, with command-line overrides, and
 writes everything to its run directory (see training/runner.py).
 ``--resume RUN_DIR`` continues a run from its newest checkpoint with the
 config it was started with (only ``--iterations`` and the worker placement
-options may change). Ctrl-C stops cleanly after writing a checkpoint.
+options may change). Ctrl-C (SIGINT) or SIGTERM stops cleanly after writing a checkpoint,
+also when the run was started in the background (``nohup ppal train ... &``), where the
+shell starts it with SIGINT ignored.
 """
 
 import argparse
 import dataclasses
+import signal
 import time
 from pathlib import Path
 
@@ -83,10 +86,28 @@ def _resolve(args):
     return config
 
 
+def _stop_cleanly_on_signals(runner, log) -> None:
+    """SIGINT and SIGTERM stop the run after the iteration under way, with a checkpoint of it; a second
+    signal stops at once (KeyboardInterrupt), keeping the last checkpoint written.
+
+    Why explicit: a shell starts a background job (`nohup ppal train ... &`) with SIGINT ignored and
+    Python keeps it ignored, so `kill -INT` did nothing; SIGTERM (`kill`, a batch scheduler's stop)
+    killed the run without a checkpoint of its last iterations and left the workers behind."""
+    def handle(signum, frame):
+        if runner.stop_requested:
+            raise KeyboardInterrupt(signal.Signals(signum).name)
+        runner.request_stop()
+        log(f"{signal.Signals(signum).name}: stopping after iteration {runner.iteration + 1} with a checkpoint "
+            f"(signal again to stop now)")
+
+    signal.signal(signal.SIGINT, handle)
+    signal.signal(signal.SIGTERM, handle)
+
+
 def run(args) -> int:
     import sys
 
-    from training.runner import Runner
+    from training.runner import Runner, latest_checkpoint
 
     config = _resolve(args)
     if args.resume is not None:
@@ -97,18 +118,23 @@ def run(args) -> int:
             raise ValueError(f"--run-dir: {run_dir} already holds a run; use --resume {run_dir} to continue it")
     log = (lambda message: print(f"ppal train: {message}", file=sys.stderr))
     with Runner(config, run_dir, resume=args.resume is not None, log=log) as runner:
+        _stop_cleanly_on_signals(runner, log)
         try:
             summary = runner.train()
-        except KeyboardInterrupt:
-            path = runner.save()
-            log(f"interrupted at iteration {runner.iteration}; checkpoint {path}")
-            summary = {"iterations": runner.iteration, "run_dir": str(run_dir), "checkpoint": str(path),
-                       "interrupted": True, "last": {}}
+        except KeyboardInterrupt:  # a second signal: an update may be half done, so keep the last checkpoint
+            i = latest_checkpoint(run_dir)
+            path = None if i is None else Path(run_dir) / "checkpoints" / f"model_{i:06d}.pt"
+            log(f"stopped during iteration {runner.iteration + 1}; last checkpoint {path}")
+            summary = {"iterations": runner.iteration, "run_dir": str(run_dir),
+                       "checkpoint": None if path is None else str(path), "interrupted": True, "last": {}}
+        if summary.get("interrupted"):
+            log(f"interrupted at iteration {summary['iterations']}; checkpoint {summary['checkpoint']}")
     last = summary.get("last", {})
     keep = ("episode/return", "episode/length_s", "reward/total_per_step", "perf/samples_per_s",
             "time/collection_s", "time/update_s", "policy/learning_rate", "policy/kl", "workers/replacements")
     result = {"iterations": summary["iterations"], "run_dir": str(run_dir), "checkpoint": summary["checkpoint"],
               "variant": config.env.variant, "worker_replacements": summary.get("worker_replacements", 0),
+              "interrupted": bool(summary.get("interrupted")),
               **{k: last[k] for k in keep if k in last}}
     emit(result, args.json, f"ppal train: {result['iterations']} iterations in {run_dir}; "
                             f"checkpoint {result['checkpoint']}")
