@@ -11,6 +11,7 @@ shell starts it with SIGINT ignored.
 """
 
 import argparse
+import contextlib
 import dataclasses
 import signal
 import time
@@ -86,9 +87,11 @@ def _resolve(args):
     return config
 
 
-def _stop_cleanly_on_signals(runner, log) -> None:
-    """SIGINT and SIGTERM stop the run after the iteration under way, with a checkpoint of it; a second
-    signal stops at once (KeyboardInterrupt), keeping the last checkpoint written.
+@contextlib.contextmanager
+def _stop_cleanly_on_signals(runner, log):
+    """While the run trains, SIGINT and SIGTERM stop it after the iteration under way, with a checkpoint
+    of it; a second signal stops at once (KeyboardInterrupt), keeping the last checkpoint written. The
+    previous handlers come back afterwards.
 
     Why explicit: a shell starts a background job (`nohup ppal train ... &`) with SIGINT ignored and
     Python keeps it ignored, so `kill -INT` did nothing; SIGTERM (`kill`, a batch scheduler's stop)
@@ -100,8 +103,12 @@ def _stop_cleanly_on_signals(runner, log) -> None:
         log(f"{signal.Signals(signum).name}: stopping after iteration {runner.iteration + 1} with a checkpoint "
             f"(signal again to stop now)")
 
-    signal.signal(signal.SIGINT, handle)
-    signal.signal(signal.SIGTERM, handle)
+    previous = {s: signal.signal(s, handle) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
 
 
 def run(args) -> int:
@@ -118,15 +125,13 @@ def run(args) -> int:
             raise ValueError(f"--run-dir: {run_dir} already holds a run; use --resume {run_dir} to continue it")
     log = (lambda message: print(f"ppal train: {message}", file=sys.stderr))
     with Runner(config, run_dir, resume=args.resume is not None, log=log) as runner:
-        _stop_cleanly_on_signals(runner, log)
         try:
-            summary = runner.train()
+            with _stop_cleanly_on_signals(runner, log):
+                summary = runner.train()
         except KeyboardInterrupt:  # a second signal: an update may be half done, so keep the last checkpoint
             i = latest_checkpoint(run_dir)
-            path = None if i is None else Path(run_dir) / "checkpoints" / f"model_{i:06d}.pt"
-            log(f"stopped during iteration {runner.iteration + 1}; last checkpoint {path}")
-            summary = {"iterations": runner.iteration, "run_dir": str(run_dir),
-                       "checkpoint": None if path is None else str(path), "interrupted": True, "last": {}}
+            summary = {"iterations": runner.iteration, "run_dir": str(run_dir), "interrupted": True, "last": {},
+                       "checkpoint": None if i is None else str(runner.checkpoint_dir / f"model_{i:06d}.pt")}
         if summary.get("interrupted"):
             log(f"interrupted at iteration {summary['iterations']}; checkpoint {summary['checkpoint']}")
     last = summary.get("last", {})
