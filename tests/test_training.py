@@ -23,6 +23,7 @@ from systems.joint_pd_controller import JointPdController
 from systems.networks import make_networks
 from systems.reward import RewardSystem
 from systems.reward_terms import REWARD_TERMS, RewardWeights
+from training.checkpoint_files import latest_checkpoint
 from training.config import (
     config_from_dict,
     config_to_dict,
@@ -31,7 +32,7 @@ from training.config import (
     named_config,
     validate,
 )
-from training.runner import Runner, latest_checkpoint
+from training.runner import Runner
 from training.worker import RolloutRequest, RolloutWorker, WorkerSpec
 
 
@@ -491,3 +492,51 @@ def test_a_background_run_stops_after_its_iteration_with_a_checkpoint(tmp_path, 
         left = subprocess.run(["ps", "-o", "pid,args", "-g", str(process.pid)], capture_output=True, text=True,
                               check=False)
         pytest.fail(f"processes left behind:\n{left.stdout}")
+
+
+# --- the policy-mean probe ----------------------------------------------------------------------------
+def test_policy_mean_probes_land_in_the_metrics_every_n_iterations(tmp_path):
+    config = _tiny_config(mean_probe_every=2, mean_probe_envs=2, mean_probe_seconds=0.2, iterations=4)
+    threads = torch.get_num_threads()
+    with Runner(config, tmp_path / "run", log=lambda m: None) as runner:
+        runner.train()
+    assert torch.get_num_threads() == threads  # the probe's worker does not change the trainer's torch
+    metrics = _metrics(tmp_path / "run")
+    probed = [m["iteration"] for m in metrics if "policy_mean/falls_per_env" in m]
+    assert probed == [2, 4]
+    for m in metrics:
+        if m["iteration"] in probed:
+            assert all(np.isfinite(m[f"policy_mean/velocity_rmse_{a}"]) for a in "xyz")
+            assert 0 <= m["policy_mean/falls_per_env"] and m["policy_mean/seconds"] > 0
+    # Observes only, so a resume may switch it (and the switch is on record).
+    assert main(["train", "--resume", str(tmp_path / "run"), "--iterations", "5", "--mean-probe-every", "5",
+                 "--json"]) == 0
+    assert "policy_mean/falls_per_env" in _metrics(tmp_path / "run")[-1]
+    events = (tmp_path / "run" / "events.jsonl").read_text()
+    assert "mean_probe_every=5" in events
+    with pytest.raises(ValueError, match="runner.mean_probe_seconds"):
+        _tiny_config(mean_probe_seconds=0.0)
+
+
+def test_the_probe_rolls_out_the_mean_whatever_the_action_std():
+    """What a probe measures is the noise-free policy: the same networks at two action stds give the
+    same numbers; the shipped MorAL+ walks in it and freshly initialised networks do not."""
+    from systems.checkpoint import load_checkpoint
+    from training.mean_probe import probe_policy_mean
+    from training.worker import curriculum_snapshot, make_curricula
+
+    base = named_config("moral_plus")
+    config = dataclasses.replace(base, env=dataclasses.replace(base.env, terrain_kinds=["flat"]),
+                                 runner=dataclasses.replace(base.runner, mean_probe_envs=8, mean_probe_seconds=2.0))
+    snapshot = curriculum_snapshot(*make_curricula(config, 0), ["flat"])
+    shipped, _, _ = load_checkpoint("checkpoints/moral_plus/policy.pt")
+    results = []
+    for std in (0.2, 1.0):
+        with torch.no_grad():
+            shipped.actor.std.fill_(std)
+        results.append(probe_policy_mean(config, shipped, snapshot, 0))
+    assert results[0].pop("policy_mean/seconds") > 0 and results[1].pop("policy_mean/seconds") > 0
+    assert results[0] == results[1]
+    fresh = probe_policy_mean(config, make_networks("moral_plus", 0), snapshot, 0)
+    assert results[0]["policy_mean/planar_speed_ratio"] > 0.4
+    assert fresh["policy_mean/planar_speed_ratio"] < 0.2

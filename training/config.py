@@ -124,10 +124,20 @@ class RunnerConfig:
     """Write TensorBoard scalars next to metrics.jsonl."""
     progress: bool = True
     """Show a console progress bar (stderr)."""
+    mean_probe_every: int = 0
+    """Every this many iterations, roll out the policy mean (no action noise: what evaluation and
+    deployment execute) and log policy_mean/* metrics (training/mean_probe.py); 0: never. The
+    tracking/ metrics are measured under the exploration noise, which can walk for a policy whose mean
+    stands. Observes only, so a resumed run may change it."""
+    mean_probe_envs: int = 48
+    """Environments of a policy-mean probe, drawn from the curricula as they stand."""
+    mean_probe_seconds: float = 4.0
+    """Simulated seconds of a policy-mean probe."""
 
     def __post_init__(self):
         for name, lo in (("num_envs", 1), ("steps_per_env", 1), ("iterations", 0), ("workers", 1),
-                         ("checkpoint_every", 1), ("keep_checkpoints", 1), ("max_worker_restarts", 0), ("seed", 0)):
+                         ("checkpoint_every", 1), ("keep_checkpoints", 1), ("max_worker_restarts", 0), ("seed", 0),
+                         ("mean_probe_every", 0), ("mean_probe_envs", 1)):
             value = getattr(self, name)
             if not (isinstance(value, int) and value >= lo):
                 raise ValueError(f"runner.{name}: must be an integer >= {lo}, got {value!r}")
@@ -139,6 +149,8 @@ class RunnerConfig:
             raise ValueError(f"runner.action_std: must be in (0, 5], got {self.action_std!r}")
         if not self.worker_timeout_s > 0:
             raise ValueError(f"runner.worker_timeout_s: must be > 0, got {self.worker_timeout_s!r}")
+        if not (math.isfinite(self.mean_probe_seconds) and 0 < self.mean_probe_seconds <= 60):
+            raise ValueError(f"runner.mean_probe_seconds: must be in (0, 60], got {self.mean_probe_seconds!r}")
 
 
 @dataclass(kw_only=True)

@@ -39,6 +39,7 @@ import torch
 import yaml
 
 from systems.checkpoint import load_checkpoint, save_checkpoint
+from training.checkpoint_files import checkpoint_file
 from training.config import TrainConfig, config_to_dict, save_config
 from training.controller_policy import CRITIC_DESCRIPTOR, CRITIC_VELOCITY, with_estimates
 from training.metrics import estimator_errors, speed_ratios
@@ -159,7 +160,7 @@ def distill(teacher_checkpoint, train_config: TrainConfig, run_dir, config: Dist
         row["distill/action_loss"] = _fit(student.actor.mlp, inputs, Y, config, generator)
         row["distill/samples"] = len(H)
         row["time/iteration_s"] = time.perf_counter() - start
-        save_checkpoint(run_dir / "checkpoints" / f"model_{round_:06d}.pt", student, config_to_dict(env_config),
+        save_checkpoint(checkpoint_file(run_dir / "checkpoints", round_), student, config_to_dict(env_config),
                         {"iteration": round_, "distilled_from": str(teacher_checkpoint)})
         with open(run_dir / "metrics.jsonl", "a") as f:
             f.write(json.dumps(row) + "\n")

@@ -36,7 +36,7 @@ import numpy as np
 import torch
 import yaml
 
-from training.runner import checkpoint_iteration, checkpoint_iterations
+from training.checkpoint_files import checkpoint_file, checkpoint_iteration, checkpoint_iterations
 
 SUMMARY_WINDOW = 20
 """Iterations averaged for the "final" metrics of a stage."""
@@ -161,8 +161,9 @@ def plot_training_curve(stages: list[Stage], path: Path) -> Path:
     plt = _pyplot()
     panels = [("reward per step: tracking", ("reward/lin_vel", "reward/ang_vel")),
               ("reward per step: total, as trained", ("reward/total_per_step",)),
-              ("fraction of the commanded motion achieved", ("tracking/planar_speed_ratio",
-                                                             "tracking/yaw_rate_ratio")),
+              ("fraction of the commanded motion achieved (dots: policy mean)",
+               ("tracking/planar_speed_ratio", "tracking/yaw_rate_ratio",
+                "policy_mean/planar_speed_ratio", "policy_mean/yaw_rate_ratio")),
               ("penalty curriculum k_c", ("curriculum/penalty_scale",)),
               ("episode length (s)", ("episode/length_s",)),
               ("early-terminated fraction (all; by self-collision)",
@@ -174,10 +175,15 @@ def plot_training_curve(stages: list[Stage], path: Path) -> Path:
     for s in stages:
         n = s.samples_per_iteration
         for ax, (title, keys) in zip(axes.flat, panels):
-            for key, colour in zip(keys, ("tab:blue", "tab:orange")):
+            for key, colour in zip(keys, ("tab:blue", "tab:orange") * 2):
                 pts = [(offset + r["iteration"] * n, r[key]) for r in s.metrics
                        if isinstance(r.get(key), (int, float)) and np.isfinite(r[key])]
-                if pts:
+                if pts and key.startswith("policy_mean/"):  # a probe every few iterations: each one shown
+                    x, y = np.array(pts).T
+                    ax.plot(x / 1e6, y, "o-", color=colour, ms=3, lw=0.8, mfc="white",
+                            label=None if key in labelled else "mean " + key.split("/")[-1])
+                    labelled.add(key)
+                elif pts:
                     x, y = np.array(pts).T
                     # Per-iteration values are noisy (a few thousand samples each): raw faint, a running
                     # mean over SMOOTHING iterations on top.
@@ -339,7 +345,7 @@ def export_run(run_dir, destination, iteration: int | None = None) -> dict:
         iteration = available[-1]
     elif iteration not in available:
         raise ValueError(f"--iteration: {iteration} is not among the checkpoints of {run_dir}: {available}")
-    source = checkpoint_dir / f"model_{iteration:06d}.pt"
+    source = checkpoint_file(checkpoint_dir, iteration)
     load_checkpoint(source)  # refuses a checkpoint that would not load later
 
     stages = lineage(run_dir, iteration)

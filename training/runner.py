@@ -30,7 +30,6 @@ uses the newest iteration whose two files both exist), the newest
 
 import json
 import math
-import re
 import time
 from pathlib import Path
 
@@ -41,10 +40,12 @@ from diagrams.commands.output import to_plain
 from systems.checkpoint import atomic_torch_save, load_checkpoint, save_checkpoint
 from systems.networks import NetworkConfig, make_networks
 from systems.reward_terms import REWARD_TERMS
+from training.checkpoint_files import checkpoint_file, checkpoint_iterations, latest_checkpoint
 from training.config import TrainConfig, config_to_dict, load_config, save_config
 from training.controller_policy import ControllerPolicy
 from training.curriculum import TrackingScores
 from training.env import TERMINATION_CAUSES
+from training.mean_probe import probe_policy_mean
 from training.metrics import alive_return, estimator_errors, robot_groups, speed_ratios
 from training.pool import make_pool
 from training.ppo import PPO
@@ -55,26 +56,6 @@ HISTORY_SIZE = 270
 
 def _split(total: int, parts: int) -> list[int]:
     return [total // parts + (1 if i < total % parts else 0) for i in range(parts)]
-
-
-def checkpoint_iteration(path, prefix: str = "model") -> int | None:
-    """N of a checkpoint file named <prefix>_N.pt, else None (temporary files of atomic writes too)."""
-    match = re.fullmatch(rf"{prefix}_(\d+)\.pt", Path(path).name)
-    return int(match.group(1)) if match else None
-
-
-def checkpoint_iterations(directory, prefix: str) -> list[int]:
-    """Sorted N of the <prefix>_N.pt files in `directory`."""
-    found = (checkpoint_iteration(p, prefix) for p in Path(directory).glob(f"{prefix}_*.pt"))
-    return sorted(i for i in found if i is not None)
-
-
-def latest_checkpoint(run_dir) -> int | None:
-    """The newest iteration with both a model and a state file in RUN_DIR/checkpoints."""
-    directory = Path(run_dir) / "checkpoints"
-    models = set(checkpoint_iterations(directory, "model"))
-    iterations = [i for i in checkpoint_iterations(directory, "state") if i in models]
-    return iterations[-1] if iterations else None
 
 
 class Runner:
@@ -260,6 +241,10 @@ class Runner:
         try:
             while self.iteration < target and not self.stop_requested:
                 stats = self.iterate(after_dispatch)
+                every = self.config.runner.mean_probe_every
+                if every and self.iteration % every == 0:
+                    stats.update(probe_policy_mean(self.config, self.networks, self.curriculum_snapshot(),
+                                                   self.iteration, stats["curriculum/penalty_scale"]))
                 self._write_metrics(stats)
                 self._warn_if_falling_pays(stats)
                 if (self.iteration % self.config.runner.checkpoint_every == 0 or self.iteration == target
@@ -273,7 +258,7 @@ class Runner:
             if progress is not None:
                 progress.close()
         return {"iterations": self.iteration, "wall_s": time.perf_counter() - start, "run_dir": str(self.run_dir),
-                "checkpoint": str(self.checkpoint_dir / f"model_{self.iteration:06d}.pt")
+                "checkpoint": str(checkpoint_file(self.checkpoint_dir, self.iteration))
                 if latest_checkpoint(self.run_dir) == self.iteration else None,
                 "worker_replacements": self.pool.restarts, "last": stats, "interrupted": self.stop_requested}
 
@@ -289,7 +274,7 @@ class Runner:
     # --- checkpoints --------------------------------------------------------------------------
     def save(self) -> Path:
         i = self.iteration
-        model = save_checkpoint(self.checkpoint_dir / f"model_{i:06d}.pt", self.networks, config_to_dict(self.config),
+        model = save_checkpoint(checkpoint_file(self.checkpoint_dir, i), self.networks, config_to_dict(self.config),
                                 extra={"iteration": i, "curriculum": self.terrain_curriculum.summary()})
         state = {
             "iteration": i, "ppo": self.ppo.state_dict(),
@@ -301,7 +286,7 @@ class Runner:
             "seconds_since_curriculum_update": self.seconds_since_curriculum_update,
             "curriculum_updates": self.curriculum_updates,
         }
-        atomic_torch_save(state, self.checkpoint_dir / f"state_{i:06d}.pt")
+        atomic_torch_save(state, checkpoint_file(self.checkpoint_dir, i, "state"))
         self._prune()
         return model
 
@@ -309,16 +294,16 @@ class Runner:
         keep = self.config.runner.keep_checkpoints
         for i in checkpoint_iterations(self.checkpoint_dir, "state")[:-keep]:
             for prefix in ("model", "state"):
-                (self.checkpoint_dir / f"{prefix}_{i:06d}.pt").unlink(missing_ok=True)
+                checkpoint_file(self.checkpoint_dir, i, prefix).unlink(missing_ok=True)
 
     def _restore(self) -> None:
         i = latest_checkpoint(self.run_dir)
         if i is None:
             raise ValueError(f"--resume: no checkpoint pair (model_*.pt + state_*.pt) in {self.checkpoint_dir}")
-        networks, _, _ = load_checkpoint(self.checkpoint_dir / f"model_{i:06d}.pt", self.config.env.variant)
+        networks, _, _ = load_checkpoint(checkpoint_file(self.checkpoint_dir, i), self.config.env.variant)
         self.networks.load_state_dict(networks.state_dict())
         self.networks.train()
-        state = torch.load(self.checkpoint_dir / f"state_{i:06d}.pt", weights_only=True)
+        state = torch.load(checkpoint_file(self.checkpoint_dir, i, "state"), weights_only=True)
         self.ppo.load_state_dict(state["ppo"])
         curricula = json.loads(state["curricula"])
         self.robot_curriculum.load_state_dict(curricula["robots"])
@@ -334,7 +319,7 @@ class Runner:
         # config.yaml keeps the run's start; what a resume may change (how it executes) goes on record here.
         r = self.config.runner
         self._event(f"resumed with workers={r.workers} backend={r.backend} vectorized={self.config.env.vectorized} "
-                    f"iterations={r.iterations}")
+                    f"iterations={r.iterations} mean_probe_every={r.mean_probe_every}")
 
     def _initialise_from(self, path) -> None:
         if not Path(path).is_file():

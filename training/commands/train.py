@@ -4,9 +4,10 @@ A run starts from a shipped config (training/configs: moral, moral_blind,
 moral_plus, ppal, smoke) or a YAML file, with command-line overrides, and
 writes everything to its run directory (see training/runner.py).
 ``--resume RUN_DIR`` continues a run from its newest checkpoint with the
-config it was started with (only ``--iterations`` and the worker placement
-options may change). Ctrl-C (SIGINT) or SIGTERM stops cleanly after writing a checkpoint,
-also when the run was started in the background (``nohup ppal train ... &``), where the
+config it was started with (only ``--iterations``, ``--checkpoint-every``,
+the worker placement options and ``--mean-probe-every`` may change).
+Ctrl-C (SIGINT) or SIGTERM stops cleanly after writing a checkpoint, also when
+the run was started in the background (``nohup ppal train ... &``), where the
 shell starts it with SIGINT ignored.
 """
 
@@ -45,6 +46,9 @@ def register(subparsers) -> None:
     p.add_argument("--checkpoint-every", type=int, default=None, help="iterations between checkpoints")
     p.add_argument("--init-checkpoint", default=None, metavar="MODEL",
                    help="start from this model checkpoint's networks (fresh optimiser and curricula)")
+    p.add_argument("--mean-probe-every", type=int, default=None, metavar="N",
+                   help="every N iterations, log the policy mean's tracking without action noise (policy_mean/* "
+                        "in metrics.jsonl; runner.mean_probe_every); observes only, so a resumed run may change it")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--no-tensorboard", action="store_true", help="no TensorBoard event files")
     add_json_flag(p)
@@ -76,6 +80,7 @@ def _resolve(args):
     overrides = {"iterations": args.iterations, "num_envs": args.envs, "steps_per_env": args.steps,
                  "workers": args.workers, "backend": args.backend, "ray_address": args.ray_address,
                  "seed": args.seed, "checkpoint_every": args.checkpoint_every,
+                 "mean_probe_every": args.mean_probe_every,
                  "init_checkpoint": None if args.init_checkpoint is None else str(args.init_checkpoint)}
     runner = dataclasses.replace(runner, **{k: v for k, v in overrides.items() if v is not None})
     if args.no_progress or args.json:
@@ -114,7 +119,8 @@ def _stop_cleanly_on_signals(runner, log):
 def run(args) -> int:
     import sys
 
-    from training.runner import Runner, latest_checkpoint
+    from training.checkpoint_files import checkpoint_file, latest_checkpoint
+    from training.runner import Runner
 
     config = _resolve(args)
     if args.resume is not None:
@@ -131,7 +137,7 @@ def run(args) -> int:
         except KeyboardInterrupt:  # a second signal: an update may be half done, so keep the last checkpoint
             i = latest_checkpoint(run_dir)
             summary = {"iterations": runner.iteration, "run_dir": str(run_dir), "interrupted": True, "last": {},
-                       "checkpoint": None if i is None else str(runner.checkpoint_dir / f"model_{i:06d}.pt")}
+                       "checkpoint": None if i is None else str(checkpoint_file(runner.checkpoint_dir, i))}
         if summary.get("interrupted"):
             log(f"interrupted at iteration {summary['iterations']}; checkpoint {summary['checkpoint']}")
     last = summary.get("last", {})
