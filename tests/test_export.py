@@ -30,7 +30,8 @@ def two_stage_run(tmp_path_factory):
     with Runner(_tiny("stage_one"), root / "one", log=lambda m: None) as runner:
         runner.train()
     init = str(root / "one" / "checkpoints" / "model_000001.pt")
-    with Runner(_tiny("stage_two", iterations=3, init_checkpoint=init), root / "two", log=lambda m: None) as runner:
+    with Runner(_tiny("stage_two", iterations=3, init_checkpoint=init, mean_probe_every=2, mean_probe_envs=1,
+                      mean_probe_seconds=0.1), root / "two", log=lambda m: None) as runner:
         runner.train()
     return root
 
@@ -56,6 +57,11 @@ def test_export_writes_a_loadable_policy_with_its_training_record(two_stage_run,
     assert (destination / "training_curve.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     readme = (destination / "README.md").read_text()
     assert "0.00 M samples" in readme and "| 2 | stage_two | 3 |" in readme
+    # Stage 2 probed its policy mean at iteration 2; the README shows that last probe, stage 1 has none.
+    assert stages[0]["policy_mean"] is None and stages[1]["policy_mean"]["iteration"] == 2
+    stage_two_row = next(line for line in readme.splitlines() if line.startswith("| 2 | stage_two"))
+    assert stages[1]["probe_seconds"] > 0 and stage_two_row.endswith(" (2) |")
+    assert "**Status:**" not in readme
     assert (destination / "config.yaml").read_text() == (two_stage_run / "two" / "config.yaml").read_text()
 
 
@@ -81,7 +87,7 @@ def test_export_with_the_standard_evaluations(two_stage_run, tmp_path, capsys):
 
     destination = tmp_path / "shipped"
     assert main(["export", str(two_stage_run / "two"), "--to", str(destination), "--evaluate", "--segments", "1",
-                 "--seconds", "0.3", "--workers", "1", "--json"]) == 0
+                 "--seconds", "0.3", "--workers", "1", "--status", "partial: a test run", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert set(out["evaluation"]) == set(STANDARD_EVALUATIONS)
     readme = (destination / "README.md").read_text()
@@ -92,6 +98,8 @@ def test_export_with_the_standard_evaluations(two_stage_run, tmp_path, capsys):
     assert json.loads((destination / "evaluation" / "success_80" / "results.json").read_text())[
         "config"]["range_fraction"] == 0.8
     assert "| laikago (unseen) |" in readme
+    # The exporter's verdict is at the top and survives the evaluations' rewrite of the README.
+    assert "**Status:** partial: a test run" in readme.split("## How it was trained")[0]
     # A new export replaces the weights, so the old reports go with them.
     assert main(["export", str(two_stage_run / "two"), "--to", str(destination)]) == 0
     assert not (destination / "evaluation").exists() and "## Evaluation" not in (destination / "README.md").read_text()

@@ -113,8 +113,21 @@ def _mean(rows: list[dict], key: str):
     return float(np.mean(values)) if values else None
 
 
-def summarize(stages: list[Stage]) -> dict:
-    """training.json's content (plain data)."""
+PROBE_KEYS = ("policy_mean/planar_speed_ratio", "policy_mean/yaw_rate_ratio", "policy_mean/falls_per_env")
+"""What a stage's summary keeps of its last policy-mean probe (runner.mean_probe_every)."""
+
+
+def _last_probe(rows: list[dict]) -> dict | None:
+    probes = [r for r in rows if "policy_mean/falls_per_env" in r]
+    if not probes:
+        return None
+    last = probes[-1]
+    return {"iteration": last["iteration"], **{k.split("/", 1)[1]: last.get(k) for k in PROBE_KEYS}}
+
+
+def summarize(stages: list[Stage], status: str | None = None) -> dict:
+    """training.json's content (plain data); `status` is the exporter's one-paragraph verdict, shown at
+    the top of the README (e.g. that the controller is partial, and why)."""
     out_stages, total_samples, total_seconds = [], 0, 0.0
     for s in stages:
         iterations = len(s.metrics)
@@ -139,11 +152,15 @@ def summarize(stages: list[Stage]) -> dict:
                          # environment); a resume that switched is in the run's events.jsonl.
                          "vectorized": env.get("vectorized")},
             "final": {k: _mean(s.metrics[-SUMMARY_WINDOW:], k) for k in FINAL_KEYS},
+            "policy_mean": _last_probe(s.metrics),
+            "probe_seconds": float(sum(r.get("policy_mean/seconds", 0.0) for r in s.metrics)),
         })
-    return {"variant": stages[-1].config["env"]["variant"], "stages": out_stages, "total_samples": total_samples,
+    return {"variant": stages[-1].config["env"]["variant"], "status": status or None,
+            "stages": out_stages, "total_samples": total_samples,
             "total_wall_seconds": total_seconds, "machine": _machine(),
-            "note": "wall_seconds sums the iterations' time (collection + PPO update); machine is where the "
-                    "export ran, which is where the last stage trained unless it was copied"}
+            "note": "wall_seconds sums the iterations' time (collection + PPO update), probe_seconds the "
+                    "policy-mean probes' (policy_mean: the last one); machine is where the export ran, which is "
+                    "where the last stage trained unless it was copied"}
 
 
 def _running_mean(y: np.ndarray, window: int) -> np.ndarray:
@@ -301,13 +318,15 @@ def _readme(summary: dict, destination: Path) -> str:
                   f"`checkpoints/{summary['variant']}/`, where `ppal simulate` and `ppal deploy` look")
     lines = [f"# {summary['variant']}: {'shipped' if shipped else 'exported'} controller", "",
              (f"`policy.pt` is read by `ppal simulate`, `ppal deploy` and `ppal evaluate` "
-             f"(`--checkpoint {destination.as_posix()}/policy.pt`); {where}."), "",
-             "## How it was trained", "",
+             f"(`--checkpoint {destination.as_posix()}/policy.pt`); {where}."), ""]
+    if summary.get("status"):
+        lines += [f"**Status:** {summary['status']}", ""]
+    lines += ["## How it was trained", "",
              (f"{summary['total_samples'] / 1e6:.2f} M samples in {hours(summary['total_wall_seconds'])} of "
              f"training time, in {len(summary['stages'])} stage(s):"), "",
              ("| stage | config | iterations | samples | wall time | samples/s | envs x steps | workers | "
-             "lin_vel/step (last 20) | episode s | terminated |"),
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "lin_vel/step (last 20) | episode s | terminated | policy mean: planar / yaw / falls (iteration) |"),
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for i, s in enumerate(summary["stages"], 1):
         f, st = s["final"], s["settings"]
 
@@ -318,16 +337,26 @@ def _readme(summary: dict, destination: Path) -> str:
                      f"{hours(s['wall_seconds'])} | {num(s['samples_per_s'], '.0f')} | "
                      f"{st['num_envs']} x {st['steps_per_env']} | {st['workers']} | "
                      f"{num(f['reward/lin_vel'], '.4f')} | {num(f['episode/length_s'], '.1f')} | "
-                     f"{num(f['episode/terminated_fraction'], '.2f')} |")
+                     f"{num(f['episode/terminated_fraction'], '.2f')} | {_probe_cell(s.get('policy_mean'))} |")
     m = summary["machine"]
     lines += ["", (f"Exported on {m['platform']}, {m['cpu_count']} CPU(s), GPU {m['gpu'] or 'none'}, drake {m['drake']}, "
-              f"torch {m['torch']}. The maximum lin_vel reward per step is 0.03 (weight 3 x dt 0.01)."), "",
+              f"torch {m['torch']}. The maximum lin_vel reward per step is 0.03 (weight 3 x dt 0.01). "
+              "Policy mean: the last probe of the stage (`runner.mean_probe_every`), the fractions of the "
+              "commanded planar speed and yaw rate its action mean achieved without noise and its falls "
+              "per environment; `-` where the stage ran without probes."), "",
               ("Resolved settings of the last stage: `config.yaml`; every stage: `training.json`; curves: "
               "`training_curve.png`. How to reproduce or extend it: docs/training.md."), ""]
     return "\n".join(lines)
 
 
-def export_run(run_dir, destination, iteration: int | None = None) -> dict:
+def _probe_cell(probe: dict | None) -> str:
+    if not probe:
+        return "-"
+    values = [probe.get(k) for k in ("planar_speed_ratio", "yaw_rate_ratio", "falls_per_env")]
+    return " / ".join("-" if v is None else f"{v:.2f}" for v in values) + f" ({probe['iteration']})"
+
+
+def export_run(run_dir, destination, iteration: int | None = None, status: str | None = None) -> dict:
     """Copy checkpoint `iteration` (default: the newest) of `run_dir` to `destination`; see the module docstring.
 
     Returns the training summary. Files are written atomically (tmp + rename); nothing in `run_dir` changes.
@@ -349,7 +378,7 @@ def export_run(run_dir, destination, iteration: int | None = None) -> dict:
     load_checkpoint(source)  # refuses a checkpoint that would not load later
 
     stages = lineage(run_dir, iteration)
-    summary = summarize(stages)
+    summary = summarize(stages, status)
     destination.mkdir(parents=True, exist_ok=True)
 
     payload = torch.load(source, map_location="cpu", weights_only=True)

@@ -27,6 +27,9 @@ def register(subparsers) -> None:
                    help="with --evaluate: segments per row (default: the protocols' 100 / 15)")
     p.add_argument("--seconds", type=float, default=None, help="with --evaluate: seconds per segment (default 20)")
     p.add_argument("--workers", type=int, default=None, help="with --evaluate: worker processes (default: CPU count)")
+    p.add_argument("--status", default=None, metavar="TEXT",
+                   help="a one-paragraph verdict shown at the top of the README and kept in training.json "
+                        "(e.g. 'partial: trained on 40 %% of the command ranges'); it survives --evaluate")
     add_json_flag(p)
     p.set_defaults(func=run)
 
@@ -46,7 +49,7 @@ def run(args) -> int:
         destination = destination.relative_to(Path.cwd())  # the committed README and reports name it so
     if not args.evaluate and (args.segments is not None or args.seconds is not None or args.workers is not None):
         raise ValueError("--segments/--seconds/--workers: only with --evaluate")
-    summary = export_run(args.run_dir, destination, args.iteration)
+    summary = export_run(args.run_dir, destination, args.iteration, args.status)
     result = {"destination": str(destination), **summary}
     if args.evaluate:
         result["evaluation"] = evaluate_shipped(destination, args.segments, args.seconds, args.workers,
