@@ -1,4 +1,4 @@
-name: moral_blind_flat_4
+name: moral_blind_flat_6
 env:
   variant: moral_blind
   robots: [a1, aliengo, anymal_b, anymal_c]
@@ -17,7 +17,7 @@ env:
     v_x_max: 1.0
     v_y_max: 0.75
     omega_z_max: 1.5
-    range_fraction: 0.4
+    range_fraction: 0.8
     zero_fraction: 0.1
     resample_period: 4.0
   joint_controller: plant_pd
@@ -56,9 +56,12 @@ runner:
   learn_action_std: false
   worker_timeout_s: 900.0
   max_worker_restarts: 20
-  init_checkpoint: checkpoints/in_progress/moral_blind_flat_3/checkpoints/model_000065.pt
+  init_checkpoint: checkpoints/in_progress/moral_blind_flat_5/checkpoints/model_000200.pt
   tensorboard: true
   progress: true
+  mean_probe_every: 20
+  mean_probe_envs: 48
+  mean_probe_seconds: 4.0
 rewards:
   lin_vel: 3.0
   ang_vel: 1.5
