@@ -352,7 +352,7 @@ def _readme(summary: dict, destination: Path) -> str:
 def _probe_cell(probe: dict | None) -> str:
     if not probe:
         return "-"
-    values = [probe.get(k) for k in ("planar_speed_ratio", "yaw_rate_ratio", "falls_per_env")]
+    values = [probe.get(k.split("/", 1)[1]) for k in PROBE_KEYS]
     return " / ".join("-" if v is None else f"{v:.2f}" for v in values) + f" ({probe['iteration']})"
 
 

@@ -41,7 +41,8 @@ def probe_policy_mean(config: TrainConfig, networks, snapshot: dict, iteration: 
 
     r = config.runner
     steps = max(1, round(r.mean_probe_seconds / config.env.simulation.control_period))
-    weights = {k: v.detach().cpu().numpy().copy() for k, v in networks.state_dict().items()}
+    weights = {k: v.detach().cpu().numpy() for k, v in networks.state_dict().items()}
+    # A new array replaces the std entry (the others share the networks' memory, which nothing writes).
     weights["actor_critic.actor.std"] = np.zeros_like(weights["actor_critic.actor.std"])
     spec = WorkerSpec(config_to_dict(config), index=0, num_envs=r.mean_probe_envs, seed=r.seed + PROBE_SEED_OFFSET)
     threads, drake_filters = torch.get_num_threads(), list(logging.getLogger("drake").filters)
