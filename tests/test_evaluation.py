@@ -62,6 +62,11 @@ def test_success_protocol_hold_pose_fails_moving_commands(hold_pose, tmp_path):
     assert row["robot"] == "a1" and row["sr"] == 0.0 and row["falls"] == 0 and row["tracking_failures"] == 2
     assert 0 <= row["sr_low"] <= row["sr"] <= row["sr_high"] <= 1
     assert row["rmse_v_x"] > 0.1  # it did not follow
+    # Standing still, its error is the command itself: constant per interval, so the settled RMSE is
+    # nearly all offset, with almost no ripple about it.
+    assert 0 < row["settled_samples"] < row["samples"]
+    assert row["rmse_offset_v_x"] <= row["rmse_settled_v_x"] + 1e-12
+    assert row["rmse_offset_v_x"] == pytest.approx(row["rmse_settled_v_x"], rel=0.05)
 
     paths = write_evaluation(ev, tmp_path)
     doc = json.loads((tmp_path / "results.json").read_text())
@@ -75,6 +80,8 @@ def test_success_protocol_hold_pose_fails_moving_commands(hold_pose, tmp_path):
     report = (tmp_path / "report.md").read_text()
     assert "# PPAL-Drake evaluation: `success`" in report and "![success.png](success.png)" in report
     assert "tracking:" in report  # the failed segments are listed
+    assert "## Tracking RMSE without the step responses" in report and "settled v_x" in report
+    assert "rmse_settled_v_x" in rows[0]
 
 
 def test_standing_under_zero_command_succeeds(hold_pose):
@@ -151,6 +158,27 @@ def test_pool_results_equal_serial_results(hold_pose):
     # Bit-identical (json spells NaN the same on both sides; == on NaN would not).
     assert json.dumps([dataclasses.asdict(r) for r in serial]) == json.dumps([dataclasses.asdict(r) for r in pooled])
     assert segment_seed(0, 0) != segment_seed(0, 1) and segment_seed(0, 1) == segment_seed(0, 1)
+
+
+def test_settled_error_sums_split_step_response_offset_and_ripple():
+    from training.evaluation.segment import settled_error_sums
+
+    t = np.arange(0.02, 8.0001, 0.02)  # two 4 s intervals, sampled as a segment samples them
+    since = t - np.floor((t - 1e-9) / 4.0) * 4.0
+    step = np.where(since < 1.0, 0.8 * np.exp(-since / 0.2), 0.0)  # the response to each new command
+    offset = np.where(t <= 4.0, 0.1, -0.2)  # a constant error per interval
+    ripple = 0.05 * np.sin(2 * np.pi * 2.0 * t)  # a 2 Hz sway, whole periods over each settled 3 s
+    errors = np.column_stack([step + offset + ripple, offset, ripple])
+    n, settled, offsets = settled_error_sums(t, errors, 4.0, 1.0)
+    settled_mask = since >= 1.0 - 1e-9
+    assert n == int(settled_mask.sum()) == 2 * 151
+    for i, name in enumerate(("v_x", "v_y", "v_yaw")):
+        assert settled[name] == pytest.approx(float(np.sum(errors[settled_mask, i] ** 2)))
+    assert offsets["v_y"] == pytest.approx(settled["v_y"])  # a pure offset is all offset
+    assert offsets["v_yaw"] == pytest.approx(0.0, abs=1e-4 * settled["v_yaw"])  # a pure ripple is none
+    # offset + ripple: the squares add up, as sum e^2 = sum n mean^2 + sum (e - mean)^2 says.
+    assert settled["v_x"] == pytest.approx(offsets["v_x"] + settled["v_yaw"], rel=1e-3)
+    assert np.sum(errors[:, 0] ** 2) > 1.5 * settled["v_x"]  # the step responses are left out
 
 
 def test_judge_tracking_on_known_samples():

@@ -14,7 +14,8 @@ What lands in the destination (``ppal export RUN_DIR``):
 - ``training_curve.png``: rewards, the fraction of the commanded motion achieved,
   the penalty curriculum, episode length, terminations, learning rate, action std
   and estimator loss against samples, every stage of the lineage.
-- ``README.md``: the summary in words, written from training.json.
+- ``README.md``: the summary in words, written from training.json
+  (training/export_readme.py).
 
 With ``--evaluate`` (:func:`evaluate_shipped`) the standard evaluations of
 :data:`STANDARD_EVALUATIONS` run on the shipped ``policy.pt`` and land in
@@ -261,99 +262,10 @@ def evaluate_shipped(destination, segments: int | None = None, seconds: float | 
                               workers=workers, progress=progress)
         write_evaluation(evaluation, destination / "evaluation" / name)
         out[name] = evaluation.rows
+    from training.export_readme import write_readme
+
     write_readme(destination)
     return out
-
-
-def _evaluation_section(destination: Path) -> list[str]:
-    lines = []
-    for name in STANDARD_EVALUATIONS:
-        path = destination / "evaluation" / name / "results.json"
-        if not path.is_file():
-            continue
-        results = json.loads(path.read_text())
-        c = results["config"]
-        lines += [f"### {name}: `{results['protocol']}`", "",
-                  (f"{c['segments']} segment(s) of {c['segment_seconds']:g} s per row, commands over "
-                  f"{100 * c['range_fraction']:g} % of the training ranges, resampled every "
-                  f"{c['resample_period']:g} s; report: [evaluation/{name}/report.md](evaluation/{name}/report.md)"), "",
-                  "| robot | " + ("terrain | payload kg | " if results["protocol"] == "tracking" else "")
-                  + "SR* [95 % CI] | falls | v_x | v_y | v_θ | e_x | e_y | e_z |",
-                  "|---|" + ("---|---|" if results["protocol"] == "tracking" else "") + "---|---|---|---|---|---|---|---|"]
-        for r in results["rows"]:
-            robot = r["robot"] + (" (unseen)" if r["robot"] == "laikago" else "")
-            extra = f"{r['terrain']} | {r['payload']:g} | " if results["protocol"] == "tracking" else ""
-            rmse = " | ".join("-" if r[f"rmse_{k}"] is None else f"{r[f'rmse_{k}']:.3f}"
-                              for k in ("v_x", "v_y", "v_yaw", "e_x", "e_y", "e_z"))
-            lines.append(f"| {robot} | {extra}{r['sr']:.2f} [{r['sr_low']:.2f}, {r['sr_high']:.2f}] | "
-                         f"{r['falls']}/{r['segments']} | {rmse} |")
-        lines.append("")
-    if lines:
-        lines = ["## Evaluation (`ppal export --evaluate`, training/export.py STANDARD_EVALUATIONS)", "",
-                 ("RMSE of command minus base velocity (v_x, v_y m/s; v_θ rad/s) and of the velocity estimate "
-                 "(e_x, e_y, e_z m/s), over every sample of every segment; SR* and the success criterion are "
-                 "defined in docs/evaluation.md."), ""] + lines
-    return lines
-
-
-def write_readme(destination) -> Path:
-    """README.md from training.json and whatever evaluation/<name>/results.json exist."""
-    destination = Path(destination)
-    summary = json.loads((destination / "training.json").read_text())
-    text = _readme(summary, destination) + "\n" + "\n".join(_evaluation_section(destination))
-    path = destination / "README.md"
-    _atomic(path, lambda p: Path(p).write_text(text.rstrip() + "\n"))
-    return path
-
-
-def _readme(summary: dict, destination: Path) -> str:
-    def hours(s):
-        return f"{s / 3600:.1f} h"
-
-    from diagrams.default_controller import shipped_checkpoint
-
-    shipped = (destination / "policy.pt").resolve() == shipped_checkpoint(summary["variant"]).resolve()
-    where = (f"`ppal simulate` and `ppal deploy` load it by default for variant {summary['variant']}" if shipped
-             else f"not loaded by default: `ppal export RUN_DIR` without `--to` ships a run to "
-                  f"`checkpoints/{summary['variant']}/`, where `ppal simulate` and `ppal deploy` look")
-    lines = [f"# {summary['variant']}: {'shipped' if shipped else 'exported'} controller", "",
-             (f"`policy.pt` is read by `ppal simulate`, `ppal deploy` and `ppal evaluate` "
-             f"(`--checkpoint {destination.as_posix()}/policy.pt`); {where}."), ""]
-    if summary.get("status"):
-        lines += [f"**Status:** {summary['status']}", ""]
-    lines += ["## How it was trained", "",
-             (f"{summary['total_samples'] / 1e6:.2f} M samples in {hours(summary['total_wall_seconds'])} of "
-             f"training time, in {len(summary['stages'])} stage(s):"), "",
-             ("| stage | config | iterations | samples | wall time | samples/s | envs x steps | workers | "
-             "lin_vel/step (last 20) | episode s | terminated | policy mean: planar / yaw / falls (iteration) |"),
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for i, s in enumerate(summary["stages"], 1):
-        f, st = s["final"], s["settings"]
-
-        def num(x, fmt):
-            return "-" if x is None else format(x, fmt)
-
-        lines.append(f"| {i} | {s['config_name']} | {s['iterations']} | {s['samples'] / 1e6:.2f} M | "
-                     f"{hours(s['wall_seconds'])} | {num(s['samples_per_s'], '.0f')} | "
-                     f"{st['num_envs']} x {st['steps_per_env']} | {st['workers']} | "
-                     f"{num(f['reward/lin_vel'], '.4f')} | {num(f['episode/length_s'], '.1f')} | "
-                     f"{num(f['episode/terminated_fraction'], '.2f')} | {_probe_cell(s.get('policy_mean'))} |")
-    m = summary["machine"]
-    lines += ["", (f"Exported on {m['platform']}, {m['cpu_count']} CPU(s), GPU {m['gpu'] or 'none'}, drake {m['drake']}, "
-              f"torch {m['torch']}. The maximum lin_vel reward per step is 0.03 (weight 3 x dt 0.01). "
-              "Policy mean: the last probe of the stage (`runner.mean_probe_every`), the fractions of the "
-              "commanded planar speed and yaw rate its action mean achieved without noise and its falls "
-              "per environment; `-` where the stage ran without probes."), "",
-              ("Resolved settings of the last stage: `config.yaml`; every stage: `training.json`; curves: "
-              "`training_curve.png`. How to reproduce or extend it: docs/training.md."), ""]
-    return "\n".join(lines)
-
-
-def _probe_cell(probe: dict | None) -> str:
-    if not probe:
-        return "-"
-    values = [probe.get(k.split("/", 1)[1]) for k in PROBE_KEYS]
-    return " / ".join("-" if v is None else f"{v:.2f}" for v in values) + f" ({probe['iteration']})"
 
 
 def export_run(run_dir, destination, iteration: int | None = None, status: str | None = None) -> dict:
@@ -389,6 +301,8 @@ def export_run(run_dir, destination, iteration: int | None = None, status: str |
     plot_training_curve(stages, destination / "training_curve.png")
     # Reports of an earlier export describe other weights: gone, so the README cannot mix them up.
     shutil.rmtree(destination / "evaluation", ignore_errors=True)
+    from training.export_readme import write_readme
+
     write_readme(destination)
     load_checkpoint(destination / "policy.pt")
     return summary

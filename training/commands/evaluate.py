@@ -116,7 +116,8 @@ def run(args) -> int:
                                                            "terrain", "payload"))
         lines.append(f"  {key}: SR* {r['sr']:.2f} [{r['sr_low']:.2f}, {r['sr_high']:.2f}]"
                      + (f", RMSE v_x {r['rmse_v_x']:.3f} v_y {r['rmse_v_y']:.3f} v_yaw {r['rmse_v_yaw']:.3f}"
-                        if evaluation.protocol == "tracking" else ""))
+                        f" (settled {r['rmse_settled_v_x']:.3f} {r['rmse_settled_v_y']:.3f} "
+                        f"{r['rmse_settled_v_yaw']:.3f})" if evaluation.protocol == "tracking" else ""))
     lines.append(f"report: {paths['report']}")
     emit(result, args.json, "\n".join(lines))
     return 0

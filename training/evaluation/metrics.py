@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from training.evaluation.segment import ERROR_NAMES
+from training.evaluation.segment import ERROR_NAMES, TRACKING_NAMES
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
@@ -36,4 +36,12 @@ def summarize(results) -> dict:
     for name in ERROR_NAMES:
         total = sum(r.squared_errors[name] for r in results)
         row[f"rmse_{name}"] = math.sqrt(total / samples) if samples else float("nan")
+    # The same RMSEs without each command's step response, and the part of them a per-interval offset
+    # explains (training/evaluation/segment.py settled_error_sums).
+    settled = sum(r.settled_samples for r in results)
+    row["settled_samples"] = settled
+    for name in TRACKING_NAMES:
+        for kind, key in (("settled", "settled_squared_errors"), ("offset", "offset_squared_errors")):
+            total = sum(getattr(r, key)[name] for r in results)
+            row[f"rmse_{kind}_{name}"] = math.sqrt(total / settled) if settled else float("nan")
     return row

@@ -10,12 +10,12 @@ import os
 from pathlib import Path
 
 from diagrams.commands.output import to_plain
-from training.evaluation.plots import RMSE_COLUMNS, RMSE_HEADERS, plot_rows
+from training.evaluation.plots import RMSE_COLUMNS, RMSE_HEADERS, SETTLED_COLUMNS, SETTLED_HEADERS, plot_rows
 from training.evaluation.protocols import GROUP_KEYS
 
 SCHEMA_VERSION = 1
 ROW_COLUMNS = ("segments", "successes", "sr", "sr_low", "sr_high", "falls", "tracking_failures",
-               "simulated_seconds", "samples", *RMSE_COLUMNS)
+               "simulated_seconds", "samples", *RMSE_COLUMNS, "settled_samples", *SETTLED_COLUMNS)
 
 
 def _write_text(path: Path, text: str) -> None:
@@ -52,7 +52,7 @@ def write_evaluation(evaluation, out_dir) -> dict:
         writer = csv.writer(f)
         writer.writerow([*keys, *ROW_COLUMNS])
         for r in rows:
-            writer.writerow([r[k] for k in keys] + [r[c] for c in ROW_COLUMNS])
+            writer.writerow([r[k] for k in keys] + [r.get(c) for c in ROW_COLUMNS])
     label_keys = list(dict.fromkeys(k for s in evaluation.segments for k in s.labels))
     with open(paths["segments_csv"], "w", newline="") as f:
         writer = csv.writer(f)
@@ -103,6 +103,13 @@ def markdown_report(evaluation, plot_names) -> str:
                                                        "tracking_failures"],
                                                 [*keys, "SR*", "low", "high", "segments", "falls",
                                                  "tracking failures"]), ""]
+    lines += ["## Tracking RMSE without the step responses", "",
+              (f"Over the samples {crit.settle_time:g} s or more into each command interval (v_x, v_y m/s, "
+               "v_θ rad/s; beside them the RMSE of all samples). *offset* is the part a constant error per "
+               "interval explains (the RMS of the interval means); the rest of the settled RMSE is ripple "
+               "about it, e.g. the gait's sway."), "",
+              markdown_table(rows, [*keys, "rmse_v_x", "rmse_v_y", "rmse_v_yaw", *SETTLED_COLUMNS],
+                             [*keys, "v_x", "v_y", "v_θ", *SETTLED_HEADERS]), ""]
     lines += ["## Plots", ""] + [f"![{name}]({name})" for name in plot_names] + [""]
     failures = [s for s in evaluation.segments if not s.success][:10]
     if failures:

@@ -29,6 +29,8 @@ from training.evaluation.criterion import SuccessCriterion, judge_tracking
 TERRAINS = ("flat", "stairs", "hilly")
 # Component names of the squared-error sums a segment returns (tracking protocol).
 ERROR_NAMES = ("v_x", "v_y", "v_yaw", "e_x", "e_y", "e_z")
+# The command-tracking components, also summed over the settled samples only (settled_errors).
+TRACKING_NAMES = ERROR_NAMES[:3]
 
 
 @dataclass(kw_only=True)
@@ -118,6 +120,14 @@ class SegmentResult:
     samples: int
     squared_errors: dict
     """Sums of squared errors over the samples, keyed by ERROR_NAMES (RMSE = sqrt(sum / samples))."""
+    settled_samples: int
+    """Samples taken ``criterion.settle_time`` or more after their command interval began."""
+    settled_squared_errors: dict
+    """Sums of squared command-tracking errors over the settled samples, keyed by TRACKING_NAMES."""
+    offset_squared_errors: dict
+    """Per command interval, the settled samples' count times their mean error squared, summed over the
+    intervals, keyed by TRACKING_NAMES: the part of ``settled_squared_errors`` that a constant offset per
+    interval explains (the rest is ripple about that offset, e.g. the gait's sway)."""
     intervals: list
     commands: list
 
@@ -257,6 +267,8 @@ def run_segment(recipe: SegmentRecipe, index: int = 0) -> SegmentResult:
                                                      recipe.criterion)
     errors = np.column_stack([commands_a - velocities_a, estimates_a]) if len(times_a) else np.zeros((0, 6))
     squared = {name: float(np.sum(errors[:, i] ** 2)) for i, name in enumerate(ERROR_NAMES)}
+    settled_samples, settled, offset = settled_error_sums(times_a, errors[:, :3], recipe.resample_period,
+                                                          recipe.criterion.settle_time)
     distinct = []
     for c in commands_a.tolist():
         if not distinct or distinct[-1] != c:
@@ -266,7 +278,30 @@ def run_segment(recipe: SegmentRecipe, index: int = 0) -> SegmentResult:
         success=not stats.fell and not tracking_failure, failure=stats.failure,
         failure_time=float(stats.failure_time), tracking_failure=tracking_failure,
         simulated_seconds=float(stats.simulated_seconds), samples=len(times_a), squared_errors=squared,
+        settled_samples=settled_samples, settled_squared_errors=settled, offset_squared_errors=offset,
         intervals=intervals, commands=distinct)
+
+
+def settled_error_sums(times: np.ndarray, errors: np.ndarray, period: float,
+                       settle_time: float) -> tuple[int, dict, dict]:
+    """(settled sample count, settled squared-error sums, per-interval offset sums) of tracking `errors`.
+
+    `times` (N,) from the segment start, `errors` (N, 3) command minus base velocity. A sample is settled
+    when it lies ``settle_time`` or more after the start of its command interval (intervals of `period`
+    s, as the success criterion counts them), so these sums leave out the step response to each new
+    command. Over the settled samples, sum e^2 = sum_k n_k mean_k^2 + sum_k sum_i (e_i - mean_k)^2: the
+    first part is the offset a whole interval keeps, the second the ripple about it.
+    """
+    times, errors = np.asarray(times, float), np.asarray(errors, float).reshape(-1, 3)
+    index = np.floor((times - 1e-9) / period).astype(int)
+    mask = times - index * period >= settle_time - 1e-9
+    settled = {name: float(np.sum(errors[mask, i] ** 2)) for i, name in enumerate(TRACKING_NAMES)}
+    offset = dict.fromkeys(TRACKING_NAMES, 0.0)
+    for k in np.unique(index[mask]):
+        part = errors[mask & (index == k)]
+        for i, name in enumerate(TRACKING_NAMES):
+            offset[name] += len(part) * float(np.mean(part[:, i])) ** 2
+    return int(mask.sum()), settled, offset
 
 
 def _init_worker() -> None:
