@@ -100,8 +100,25 @@ def test_export_with_the_standard_evaluations(two_stage_run, tmp_path, capsys):
     assert "| laikago (unseen) |" in readme
     # The exporter's verdict is at the top and survives the evaluations' rewrite of the README.
     assert "**Status:** partial: a test run" in readme.split("## How it was trained")[0]
+    # 0.3 s segments never pass the 1 s settle time: no settled samples, so no settled table.
+    assert "all samples / settled" not in readme
     # A new export replaces the weights, so the old reports go with them.
     assert main(["export", str(two_stage_run / "two"), "--to", str(destination)]) == 0
     assert not (destination / "evaluation").exists() and "## Evaluation" not in (destination / "README.md").read_text()
     assert main(["export", str(two_stage_run / "two"), "--to", str(destination), "--segments", "2"]) == 2
     assert "--segments/--seconds/--workers: only with --evaluate" in capsys.readouterr().err
+
+
+def test_readme_splits_the_tracking_rmse():
+    from training.export_readme import _settled_table
+
+    row = {"robot": "a1", "rmse_v_x": 0.2, "rmse_v_y": 0.1, "rmse_v_yaw": 0.3, "rmse_settled_v_x": 0.08,
+           "rmse_settled_v_y": 0.05, "rmse_settled_v_yaw": 0.2, "rmse_offset_v_x": 0.06, "rmse_offset_v_y": 0.01,
+           "rmse_offset_v_yaw": 0.15}
+    results = {"protocol": "success", "config": {"criterion": {"settle_time": 1.0}},
+               "rows": [row, {**row, "robot": "laikago", "rmse_settled_v_x": None}]}
+    lines = _settled_table(results)
+    assert "1 s or more into each command interval" in lines[0]
+    assert "| a1 | 0.200 / 0.080 / 0.060 | 0.100 / 0.050 / 0.010 | 0.300 / 0.200 / 0.150 |" in lines
+    assert not any(line.startswith("| laikago") for line in lines)  # nothing settled: no row
+    assert _settled_table({**results, "rows": results["rows"][1:]}) == []

@@ -60,7 +60,8 @@ def _settled_table(results: dict) -> list[str]:
     for r in rows:
         cells = " | ".join(f"{r[f'rmse_{k}']:.3f} / {r[f'rmse_settled_{k}']:.3f} / {r[f'rmse_offset_{k}']:.3f}"
                            for k in ("v_x", "v_y", "v_yaw"))
-        lines.append(f"| {r['robot']} | " + (f"{r['payload']:g} | " if tracking else "") + f"{cells} |")
+        robot = r["robot"] + (" (unseen)" if r["robot"] == "laikago" else "")
+        lines.append(f"| {robot} | " + (f"{r['payload']:g} | " if tracking else "") + f"{cells} |")
     return lines + [""]
 
 
