@@ -1,4 +1,4 @@
-name: moral_blind_flat_6
+name: moral_blind_flat_7
 env:
   variant: moral_blind
   robots: [a1, aliengo, anymal_b, anymal_c]
@@ -52,11 +52,11 @@ runner:
   seed: 0
   checkpoint_every: 5
   keep_checkpoints: 3
-  action_std: 0.15
+  action_std: 0.1
   learn_action_std: false
   worker_timeout_s: 900.0
   max_worker_restarts: 20
-  init_checkpoint: checkpoints/in_progress/moral_blind_flat_5/checkpoints/model_000200.pt
+  init_checkpoint: checkpoints/in_progress/moral_blind_flat_6/checkpoints/model_000355.pt
   tensorboard: true
   progress: true
   mean_probe_every: 20
