@@ -47,11 +47,19 @@ def test_replay_renders_in_headless_chromium(replay):
     if not html.exists():
         pytest.skip("the replay test did not write the HTML")
     shot = root / "shot.png"
-    command = ["chromium", "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-               "--disable-background-networking", "--disable-component-update", "--disable-sync",
-               f"--user-data-dir={root / 'profile'}", "--window-size=800,600", "--virtual-time-budget=5000",
-               f"--screenshot={shot}", html.resolve().as_uri()]
-    subprocess.run(command, capture_output=True, timeout=180, check=False)
+    # Headless chromium renders this in about 4 s but now and then hangs at start-up on the CI machine
+    # (once in a full suite run, 180 s without a window); a second try with a fresh profile tells a
+    # hung browser from a replay that does not render, which fails both tries.
+    for attempt in range(2):
+        command = ["chromium", "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                   "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                   f"--user-data-dir={root / f'profile{attempt}'}", "--window-size=800,600",
+                   "--virtual-time-budget=5000", f"--screenshot={shot}", html.resolve().as_uri()]
+        try:
+            subprocess.run(command, capture_output=True, timeout=120, check=False)
+            break
+        except subprocess.TimeoutExpired:
+            continue
     assert shot.exists(), "chromium wrote no screenshot"
     image = matplotlib.image.imread(shot)[..., :3]
     assert image.shape[:2] == (600, 800)
