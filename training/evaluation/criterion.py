@@ -54,6 +54,14 @@ class SuccessCriterion:
                 raise ValueError(f"{name}: must be in [0, 1), got {v!r}")
 
 
+def command_intervals(times: np.ndarray, period: float, settle_time: float) -> tuple[np.ndarray, np.ndarray]:
+    """(interval index, settled mask) of sample `times` (s from the segment start): the command interval
+    of `period` s each sample lies in, and whether it lies `settle_time` or more into that interval."""
+    times = np.asarray(times, float)
+    index = np.floor((times - 1e-9) / period).astype(int)
+    return index, times - index * period >= settle_time - 1e-9
+
+
 def judge_tracking(times: np.ndarray, commands: np.ndarray, velocities: np.ndarray, period: float,
                    criterion: SuccessCriterion) -> tuple[str, list[dict]]:
     """The tracking verdict ("" = passed, else why) and per-interval statistics.
@@ -68,9 +76,9 @@ def judge_tracking(times: np.ndarray, commands: np.ndarray, velocities: np.ndarr
     intervals, verdict = [], ""
     if times.size == 0:
         return verdict, intervals
-    index = np.floor((times - 1e-9) / period).astype(int)
+    index, settled = command_intervals(times, period, criterion.settle_time)
     for k in np.unique(index):
-        mask = (index == k) & (times - k * period >= criterion.settle_time - 1e-9)
+        mask = (index == k) & settled
         if not mask.any():
             continue
         cmd, vel = commands[mask], velocities[mask]

@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from training.evaluation.criterion import SuccessCriterion, judge_tracking
+from training.evaluation.criterion import SuccessCriterion, command_intervals, judge_tracking
 
 TERRAINS = ("flat", "stairs", "hilly")
 # Component names of the squared-error sums a segment returns (tracking protocol).
@@ -292,9 +292,8 @@ def settled_error_sums(times: np.ndarray, errors: np.ndarray, period: float,
     command. Over the settled samples, sum e^2 = sum_k n_k mean_k^2 + sum_k sum_i (e_i - mean_k)^2: the
     first part is the offset a whole interval keeps, the second the ripple about it.
     """
-    times, errors = np.asarray(times, float), np.asarray(errors, float).reshape(-1, 3)
-    index = np.floor((times - 1e-9) / period).astype(int)
-    mask = times - index * period >= settle_time - 1e-9
+    errors = np.asarray(errors, float).reshape(-1, 3)
+    index, mask = command_intervals(times, period, settle_time)
     settled = {name: float(np.sum(errors[mask, i] ** 2)) for i, name in enumerate(TRACKING_NAMES)}
     offset = dict.fromkeys(TRACKING_NAMES, 0.0)
     for k in np.unique(index[mask]):
