@@ -9,7 +9,12 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from training.evaluation.segment import ERROR_NAMES, TRACKING_NAMES
 from training.export import PROBE_KEYS, STANDARD_EVALUATIONS, _atomic
+
+
+def _robot_label(robot: str) -> str:
+    return robot + (" (unseen)" if robot == "laikago" else "")
 
 
 def _evaluation_section(destination: Path) -> list[str]:
@@ -28,11 +33,9 @@ def _evaluation_section(destination: Path) -> list[str]:
                   + "SR* [95 % CI] | falls | v_x | v_y | v_θ | e_x | e_y | e_z |",
                   "|---|" + ("---|---|" if results["protocol"] == "tracking" else "") + "---|---|---|---|---|---|---|---|"]
         for r in results["rows"]:
-            robot = r["robot"] + (" (unseen)" if r["robot"] == "laikago" else "")
             extra = f"{r['terrain']} | {r['payload']:g} | " if results["protocol"] == "tracking" else ""
-            rmse = " | ".join("-" if r[f"rmse_{k}"] is None else f"{r[f'rmse_{k}']:.3f}"
-                              for k in ("v_x", "v_y", "v_yaw", "e_x", "e_y", "e_z"))
-            lines.append(f"| {robot} | {extra}{r['sr']:.2f} [{r['sr_low']:.2f}, {r['sr_high']:.2f}] | "
+            rmse = " | ".join("-" if r[f"rmse_{k}"] is None else f"{r[f'rmse_{k}']:.3f}" for k in ERROR_NAMES)
+            lines.append(f"| {_robot_label(r['robot'])} | {extra}{r['sr']:.2f} [{r['sr_low']:.2f}, {r['sr_high']:.2f}] | "
                          f"{r['falls']}/{r['segments']} | {rmse} |")
         lines.append("")
         lines += _settled_table(results)
@@ -59,9 +62,8 @@ def _settled_table(results: dict) -> list[str]:
              "|---|" + ("---|" if tracking else "") + "---|---|---|"]
     for r in rows:
         cells = " | ".join(f"{r[f'rmse_{k}']:.3f} / {r[f'rmse_settled_{k}']:.3f} / {r[f'rmse_offset_{k}']:.3f}"
-                           for k in ("v_x", "v_y", "v_yaw"))
-        robot = r["robot"] + (" (unseen)" if r["robot"] == "laikago" else "")
-        lines.append(f"| {robot} | " + (f"{r['payload']:g} | " if tracking else "") + f"{cells} |")
+                           for k in TRACKING_NAMES)
+        lines.append(f"| {_robot_label(r['robot'])} | " + (f"{r['payload']:g} | " if tracking else "") + f"{cells} |")
     return lines + [""]
 
 

@@ -10,11 +10,6 @@ PARAMETER_LABELS = {"mass": "added base mass (fraction of base mass)", "push": "
                     "friction": "ground friction coefficient"}
 RMSE_COLUMNS = ("rmse_v_x", "rmse_v_y", "rmse_v_yaw", "rmse_e_x", "rmse_e_y", "rmse_e_z")
 RMSE_HEADERS = ("v_x", "v_y", "v_θ", "e_x", "e_y", "e_z")
-# Command-tracking RMSEs over the settled samples only (>= the criterion's settle_time into each command
-# interval) and the part of them a constant offset per interval explains (evaluation/segment.py).
-SETTLED_COLUMNS = ("rmse_settled_v_x", "rmse_settled_v_y", "rmse_settled_v_yaw",
-                   "rmse_offset_v_x", "rmse_offset_v_y", "rmse_offset_v_yaw")
-SETTLED_HEADERS = ("settled v_x", "settled v_y", "settled v_θ", "offset v_x", "offset v_y", "offset v_θ")
 
 
 def _pyplot():

@@ -10,10 +10,15 @@ import os
 from pathlib import Path
 
 from diagrams.commands.output import to_plain
-from training.evaluation.plots import RMSE_COLUMNS, RMSE_HEADERS, SETTLED_COLUMNS, SETTLED_HEADERS, plot_rows
+from training.evaluation.plots import RMSE_COLUMNS, RMSE_HEADERS, plot_rows
 from training.evaluation.protocols import GROUP_KEYS
 
 SCHEMA_VERSION = 1
+# Command-tracking RMSEs over the settled samples only (>= the criterion's settle_time into each command
+# interval) and the part of them a constant offset per interval explains (evaluation/segment.py).
+SETTLED_COLUMNS = ("rmse_settled_v_x", "rmse_settled_v_y", "rmse_settled_v_yaw",
+                   "rmse_offset_v_x", "rmse_offset_v_y", "rmse_offset_v_yaw")
+SETTLED_HEADERS = ("settled v_x", "settled v_y", "settled v_θ", "offset v_x", "offset v_y", "offset v_θ")
 ROW_COLUMNS = ("segments", "successes", "sr", "sr_low", "sr_high", "falls", "tracking_failures",
                "simulated_seconds", "samples", *RMSE_COLUMNS, "settled_samples", *SETTLED_COLUMNS)
 
@@ -52,7 +57,7 @@ def write_evaluation(evaluation, out_dir) -> dict:
         writer = csv.writer(f)
         writer.writerow([*keys, *ROW_COLUMNS])
         for r in rows:
-            writer.writerow([r[k] for k in keys] + [r.get(c) for c in ROW_COLUMNS])
+            writer.writerow([r[k] for k in keys] + [r[c] for c in ROW_COLUMNS])
     label_keys = list(dict.fromkeys(k for s in evaluation.segments for k in s.labels))
     with open(paths["segments_csv"], "w", newline="") as f:
         writer = csv.writer(f)

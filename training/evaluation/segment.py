@@ -295,12 +295,11 @@ def settled_error_sums(times: np.ndarray, errors: np.ndarray, period: float,
     errors = np.asarray(errors, float).reshape(-1, 3)
     index, mask = command_intervals(times, period, settle_time)
     settled = {name: float(np.sum(errors[mask, i] ** 2)) for i, name in enumerate(TRACKING_NAMES)}
-    offset = dict.fromkeys(TRACKING_NAMES, 0.0)
+    offset = np.zeros(3)
     for k in np.unique(index[mask]):
         part = errors[mask & (index == k)]
-        for i, name in enumerate(TRACKING_NAMES):
-            offset[name] += len(part) * float(np.mean(part[:, i])) ** 2
-    return int(mask.sum()), settled, offset
+        offset += len(part) * part.mean(axis=0) ** 2
+    return int(mask.sum()), settled, {name: float(v) for name, v in zip(TRACKING_NAMES, offset)}
 
 
 def _init_worker() -> None:
