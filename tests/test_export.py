@@ -7,6 +7,7 @@ import json
 
 import pytest
 import torch
+import yaml
 
 from diagrams.cli import main
 from systems.checkpoint import load_checkpoint
@@ -106,7 +107,32 @@ def test_export_with_the_standard_evaluations(two_stage_run, tmp_path, capsys):
     assert main(["export", str(two_stage_run / "two"), "--to", str(destination)]) == 0
     assert not (destination / "evaluation").exists() and "## Evaluation" not in (destination / "README.md").read_text()
     assert main(["export", str(two_stage_run / "two"), "--to", str(destination), "--segments", "2"]) == 2
-    assert "--segments/--seconds/--workers: only with --evaluate" in capsys.readouterr().err
+    assert "--segments/--seconds/--workers/--terrain: only with --evaluate" in capsys.readouterr().err
+
+
+def test_terrain_evaluations_follow_the_training_terrain(two_stage_run, tmp_path, capsys):
+    from training.export import STANDARD_EVALUATIONS, TERRAIN_EVALUATIONS, evaluations_for
+
+    destination = tmp_path / "shipped"
+    export_run(two_stage_run / "two", destination)
+    # Trained on flat ground: the flat set, the terrain set only on request.
+    assert evaluations_for(destination) == STANDARD_EVALUATIONS
+    assert set(evaluations_for(destination, terrain=True)) == set(STANDARD_EVALUATIONS) | set(TERRAIN_EVALUATIONS)
+    config = destination / "config.yaml"
+    resolved = yaml.safe_load(config.read_text())
+    resolved["env"]["terrain_kinds"] = ["flat", "stairs"]
+    config.write_text(yaml.safe_dump(resolved))
+    assert set(evaluations_for(destination)) == set(STANDARD_EVALUATIONS) | set(TERRAIN_EVALUATIONS)
+    assert evaluations_for(destination, terrain=False) == STANDARD_EVALUATIONS
+    # A 1-cell stair grid through the CLI: its grid table lands in the README.
+    assert main(["export", str(two_stage_run / "two"), "--to", str(destination), "--evaluate", "--terrain",
+                 "--segments", "1", "--seconds", "0.3", "--workers", "1", "--json"]) == 0
+    assert set(json.loads(capsys.readouterr().out)["evaluation"]) == set(STANDARD_EVALUATIONS) | set(TERRAIN_EVALUATIONS)
+    readme = (destination / "README.md").read_text()
+    assert "### stairs: `stairs`" in readme and "### tracking_rough: `tracking`" in readme
+    assert "| max height (m) ↓ tread (m) → | 0.1 | 0.2 | 0.3 | 0.4 | 0.5 |" in readme
+    grid = readme.split("| max height (m)")[1].split("\n\n")[0].splitlines()
+    assert len(grid) == 2 + 5 and all(line.count("(") == 5 for line in grid[2:])
 
 
 def test_readme_splits_the_tracking_rmse():

@@ -18,10 +18,11 @@ What lands in the destination (``ppal export RUN_DIR``):
   (training/export_readme.py).
 
 With ``--evaluate`` (:func:`evaluate_shipped`) the standard evaluations of
-:data:`STANDARD_EVALUATIONS` run on the shipped ``policy.pt`` and land in
-``evaluation/<name>/`` (report.md, results.json/csv, plots), and the README
-gains their tables. The settings are fixed here, not chosen per checkpoint, so
-every shipped controller is measured the same way.
+:data:`STANDARD_EVALUATIONS` (and, for a controller trained on terrain, :data:`TERRAIN_EVALUATIONS`)
+run on the shipped ``policy.pt`` and land in ``evaluation/<name>/`` (report.md,
+results.json/csv, plots), and the README gains their tables. The settings are
+fixed here, not chosen per checkpoint, so every shipped controller is measured
+the same way.
 """
 
 from __future__ import annotations
@@ -241,18 +242,44 @@ default robots (A1, Laikago (unseen), ANYmal C for SR*; ANYmal C for tracking) a
 - ``tracking_flat``: tracking and estimator RMSE on flat ground, with and without the 6 kg payload
   (the layout of the paper's tables)."""
 
+TERRAIN_EVALUATIONS = {
+    "tracking_rough": ("tracking", {"terrains": ["rough"]}),
+    "stairs": ("stairs", {"segments": 20}),
+}
+"""Added to STANDARD_EVALUATIONS for a controller trained on more than flat ground (its config's
+``env.terrain_kinds``), or on request (``ppal export --evaluate --terrain``, to measure a flat
+controller against the same grid), on ANYmal C:
+
+- ``tracking_rough``: the paper's rough-terrain table (hilly ground at SR 0.3, 0 and 6 kg);
+- ``stairs``: SR* over the paper's 5-step stair grid, 5 max heights x 5 tread lengths, 20 segments
+  of 20 s per cell (100 per cell would take 40 min on 2 cores; 20 gives 95 % intervals about
+  +-0.2 wide, enough to see where the grid fails)."""
+
+
+def trained_on_terrain(destination) -> bool:
+    """Whether the shipped controller's last stage drew terrain other than flat ground."""
+    config = yaml.safe_load((Path(destination) / "config.yaml").read_text())
+    return any(kind != "flat" for kind in config["env"].get("terrain_kinds", ["flat"]))
+
+
+def evaluations_for(destination, terrain: bool | None = None) -> dict:
+    """The evaluations ``--evaluate`` runs on `destination`: STANDARD_EVALUATIONS, plus
+    TERRAIN_EVALUATIONS when `terrain` (None: when it was trained on terrain)."""
+    terrain = trained_on_terrain(destination) if terrain is None else terrain
+    return {**STANDARD_EVALUATIONS, **(TERRAIN_EVALUATIONS if terrain else {})}
+
 
 def evaluate_shipped(destination, segments: int | None = None, seconds: float | None = None,
-                     workers: int | None = None, progress: bool = False) -> dict:
-    """Run STANDARD_EVALUATIONS on destination/policy.pt into destination/evaluation/<name>/ and rewrite
-    the README with their tables; `segments`/`seconds` shrink them (tests, quick looks). Returns
-    name -> rows."""
+                     workers: int | None = None, progress: bool = False, terrain: bool | None = None) -> dict:
+    """Run :func:`evaluations_for` on destination/policy.pt into destination/evaluation/<name>/ and
+    rewrite the README with their tables; `segments`/`seconds` shrink them (tests, quick looks).
+    Returns name -> rows."""
     from training.evaluation import evaluate, protocol_config, write_evaluation
 
     destination = Path(destination)
     workers = (os.cpu_count() or 1) if workers is None else int(workers)
     out = {}
-    for name, (protocol, overrides) in STANDARD_EVALUATIONS.items():
+    for name, (protocol, overrides) in evaluations_for(destination, terrain).items():
         fields = dict(overrides)
         if segments is not None:
             fields["segments"] = int(segments)

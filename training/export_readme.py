@@ -10,7 +10,7 @@ import json
 from pathlib import Path
 
 from training.evaluation.segment import ERROR_NAMES, TRACKING_NAMES
-from training.export import PROBE_KEYS, STANDARD_EVALUATIONS, _atomic
+from training.export import PROBE_KEYS, STANDARD_EVALUATIONS, TERRAIN_EVALUATIONS, _atomic
 
 
 def _robot_label(robot: str) -> str:
@@ -19,11 +19,14 @@ def _robot_label(robot: str) -> str:
 
 def _evaluation_section(destination: Path) -> list[str]:
     lines = []
-    for name in STANDARD_EVALUATIONS:
+    for name in {**STANDARD_EVALUATIONS, **TERRAIN_EVALUATIONS}:
         path = destination / "evaluation" / name / "results.json"
         if not path.is_file():
             continue
         results = json.loads(path.read_text())
+        if results["protocol"] == "stairs":
+            lines += _stairs_grid(name, results)
+            continue
         c = results["config"]
         lines += [f"### {name}: `{results['protocol']}`", "",
                   (f"{c['segments']} segment(s) of {c['segment_seconds']:g} s per row, commands over "
@@ -40,10 +43,41 @@ def _evaluation_section(destination: Path) -> list[str]:
         lines.append("")
         lines += _settled_table(results)
     if lines:
-        lines = ["## Evaluation (`ppal export --evaluate`, training/export.py STANDARD_EVALUATIONS)", "",
+        lines = ["## Evaluation (`ppal export --evaluate`, training/export.py STANDARD_EVALUATIONS"
+                 + (", TERRAIN_EVALUATIONS" if any(n in TERRAIN_EVALUATIONS for n in _evaluated(destination)) else "")
+                 + ")", "",
                  ("RMSE of command minus base velocity (v_x, v_y m/s; v_θ rad/s) and of the velocity estimate "
                  "(e_x, e_y, e_z m/s), over every sample of every segment; SR* and the success criterion are "
                  "defined in docs/evaluation.md."), ""] + lines
+    return lines
+
+
+def _evaluated(destination: Path) -> list[str]:
+    return [n for n in {**STANDARD_EVALUATIONS, **TERRAIN_EVALUATIONS}
+            if (destination / "evaluation" / n / "results.json").is_file()]
+
+
+def _stairs_grid(name: str, results: dict) -> list[str]:
+    """SR* over the stair grid, max height down and tread across, one table per robot (the layout of
+    the paper's stair figure); each cell SR* and falls out of its segments."""
+    c = results["config"]
+    lines = [f"### {name}: `stairs`", "",
+             (f"{c['segments']} segment(s) of {c['segment_seconds']:g} s per cell, starting on the top platform "
+              f"of a {c['num_steps']}-step stair, commands over {100 * c['range_fraction']:g} % of the training "
+              f"ranges, resampled every {c['resample_period']:g} s; each cell SR* (falls / segments); report: "
+              f"[evaluation/{name}/report.md](evaluation/{name}/report.md)"), ""]
+    for robot in dict.fromkeys(r["robot"] for r in results["rows"]):
+        rows = {(r["max_height"], r["step_size"]): r for r in results["rows"] if r["robot"] == robot}
+        heights, treads = sorted({h for h, _ in rows}), sorted({t for _, t in rows})
+        overall = sum(r["successes"] for r in rows.values()) / sum(r["segments"] for r in rows.values())
+        lines += [f"{_robot_label(robot)}, all cells together: SR* {overall:.2f}", "",
+                  "| max height (m) ↓ tread (m) → | " + " | ".join(f"{t:g}" for t in treads) + " |",
+                  "|---|" + "---|" * len(treads)]
+        for h in heights:
+            cells = [f"{rows[h, t]['sr']:.2f} ({rows[h, t]['falls']}/{rows[h, t]['segments']})" if (h, t) in rows
+                     else "-" for t in treads]
+            lines.append(f"| {h:g} | " + " | ".join(cells) + " |")
+        lines.append("")
     return lines
 
 

@@ -22,7 +22,11 @@ def register(subparsers) -> None:
     p.add_argument("--evaluate", action="store_true",
                    help="also run the standard evaluations (training/export.py STANDARD_EVALUATIONS: SR* at 80 %% "
                         "and 100 %% of the command ranges on A1, Laikago, ANYmal C; tracking RMSE on flat ground) "
-                        "into <destination>/evaluation/ and add their tables to the README")
+                        "into <destination>/evaluation/ and add their tables to the README; for a controller "
+                        "trained on terrain also TERRAIN_EVALUATIONS: rough-terrain tracking and the stair grid")
+    p.add_argument("--terrain", action="store_true",
+                   help="with --evaluate: run TERRAIN_EVALUATIONS also for a controller trained on flat ground "
+                        "(the baseline the terrain-trained ones are compared with)")
     p.add_argument("--segments", type=int, default=None,
                    help="with --evaluate: segments per row (default: the protocols' 100 / 15)")
     p.add_argument("--seconds", type=float, default=None, help="with --evaluate: seconds per segment (default 20)")
@@ -47,13 +51,14 @@ def run(args) -> int:
     destination = args.to if args.to is not None else CHECKPOINTS_DIR / variant
     if args.to is None and destination.is_relative_to(Path.cwd()):
         destination = destination.relative_to(Path.cwd())  # the committed README and reports name it so
-    if not args.evaluate and (args.segments is not None or args.seconds is not None or args.workers is not None):
-        raise ValueError("--segments/--seconds/--workers: only with --evaluate")
+    if not args.evaluate and (args.segments is not None or args.seconds is not None or args.workers is not None
+                              or args.terrain):
+        raise ValueError("--segments/--seconds/--workers/--terrain: only with --evaluate")
     summary = export_run(args.run_dir, destination, args.iteration, args.status)
     result = {"destination": str(destination), **summary}
     if args.evaluate:
         result["evaluation"] = evaluate_shipped(destination, args.segments, args.seconds, args.workers,
-                                                progress=not args.json)
+                                                progress=not args.json, terrain=True if args.terrain else None)
     human = (f"exported {args.run_dir} ({summary['total_samples'] / 1e6:.2f} M samples over "
              f"{len(summary['stages'])} stage(s), {summary['total_wall_seconds'] / 3600:.1f} h) to {destination}")
     if args.evaluate:
