@@ -18,11 +18,12 @@ def _robot_label(robot: str) -> str:
 
 
 def _evaluation_section(destination: Path) -> list[str]:
-    lines = []
+    lines, shown = [], []
     for name in {**STANDARD_EVALUATIONS, **TERRAIN_EVALUATIONS}:
         path = destination / "evaluation" / name / "results.json"
         if not path.is_file():
             continue
+        shown.append(name)
         results = json.loads(path.read_text())
         if results["protocol"] == "stairs":
             lines += _stairs_grid(name, results)
@@ -44,17 +45,12 @@ def _evaluation_section(destination: Path) -> list[str]:
         lines += _settled_table(results)
     if lines:
         lines = ["## Evaluation (`ppal export --evaluate`, training/export.py STANDARD_EVALUATIONS"
-                 + (", TERRAIN_EVALUATIONS" if any(n in TERRAIN_EVALUATIONS for n in _evaluated(destination)) else "")
+                 + (", TERRAIN_EVALUATIONS" if any(n in TERRAIN_EVALUATIONS for n in shown) else "")
                  + ")", "",
                  ("RMSE of command minus base velocity (v_x, v_y m/s; v_θ rad/s) and of the velocity estimate "
                  "(e_x, e_y, e_z m/s), over every sample of every segment; SR* and the success criterion are "
                  "defined in docs/evaluation.md."), ""] + lines
     return lines
-
-
-def _evaluated(destination: Path) -> list[str]:
-    return [n for n in {**STANDARD_EVALUATIONS, **TERRAIN_EVALUATIONS}
-            if (destination / "evaluation" / n / "results.json").is_file()]
 
 
 def _stairs_grid(name: str, results: dict) -> list[str]:
