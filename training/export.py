@@ -252,8 +252,9 @@ controller against the same grid), on ANYmal C:
 
 - ``tracking_rough``: the paper's rough-terrain table (hilly ground at SR 0.3, 0 and 6 kg);
 - ``stairs``: SR* over the paper's 5-step stair grid, 5 max heights x 5 tread lengths, 20 segments
-  of 20 s per cell (100 per cell would take 40 min on 2 cores; 20 gives 95 % intervals about
-  +-0.2 wide, enough to see where the grid fails)."""
+  of 20 s per cell (100 per cell, 2 500 segments, would take up to 40 min on 2 cores for a controller
+  that walks its 20 s, as 300 such segments take 4.5 min; 20 gives 95 % intervals about +-0.2 wide,
+  enough to see where the grid fails)."""
 
 
 def trained_on_terrain(destination) -> bool:
