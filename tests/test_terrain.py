@@ -23,7 +23,7 @@ from models.terrain import (
     sample_terrain_kind,
 )
 from models.terrain.factory import CONFIG_TYPES
-from models.terrain.hilly import merge_equal_cells
+from models.terrain.hilly import merge_equal_cells, superlevel_rectangles
 from models.terrain.params import TABLE, ParamRange
 from tests.terrain_probe import check_geometry_matches_height
 
@@ -97,6 +97,7 @@ def test_make_terrain_is_seeded_and_checks_kind():
     (StairsConfig, "num_steps", float("nan"), r"\[1, 20\]"),
     (SlopeConfig, "step_size", 0.05, r"\[0.1, 1\]"),
     (SlopeConfig, "plateau_steps", float("inf"), r"\[0, 10\]"),
+    (SlopeConfig, "max_riser", 0.0, r"\[0.0001, 0.3\]"),
     (HillyConfig, "num_samples", 120.0, r"\[50, 100\]"),
     (HillyConfig, "gain", -0.1, r"\[0.1, 1\]"),
     (FlatConfig, "friction", 0.0, r"\[0.1, 1.5\]"),
@@ -172,11 +173,26 @@ def test_slope_height_by_hand():
     # boxes of half width 2.3, 1.8, 1.3, 0.8; tile half width 2.3, pitch 4.9.
     xy = np.array([[0, 0], [0.79, 0.3], [1.0, 0], [1.5, -1.6], [2.0, 0], [2.2, 2.2], [2.35, 0], [4.9, 0], [4.9 - 1.5, 0]])
     assert t.height(xy) == pytest.approx([0.1, 0.1, 0.075, 0.05, 0.025, 0.025, 0.0, 0.1, 0.05])
-    # The default 40 terraces follow the planar ramp within one riser.
+    # By default the terraces follow the planar ramp within one riser of at most 7.5 mm.
     smooth = SlopeTerrain(SlopeConfig(step_size=0.2, max_height=0.1, plateau_steps=1))
+    assert smooth.config.terrace_count == 14 and smooth.config.rise <= 0.0075
     r = np.linspace(0.8, 2.8, 200)
     ramp = 0.1 * np.clip((2.8 - r) / 2.0, 0, 1)
-    assert np.max(np.abs(smooth.height(np.column_stack([r, 0 * r])) - ramp)) <= 0.1 / 40 + 1e-12
+    assert np.max(np.abs(smooth.height(np.column_stack([r, 0 * r])) - ramp)) <= smooth.config.rise + 1e-12
+
+
+@pytest.mark.parametrize("max_height, max_riser, count", [
+    (0.30, 0.0075, 40),  # the table's highest ramp: the cap, risers of exactly 7.5 mm
+    (0.04, 0.0075, 6),
+    (0.01, 0.0075, 2),  # the table's lowest ramp
+    (0.30, 0.001, 40),  # a finer riser than 40 terraces allow is capped, not exceeded
+    (0.01, 0.3, 1),
+])
+def test_slope_uses_the_fewest_terraces_that_keep_risers_under_max_riser(max_height, max_riser, count):
+    config = SlopeConfig(max_height=max_height, max_riser=max_riser)
+    assert config.terrace_count == count
+    assert config.rise == pytest.approx(max_height / count)
+    assert config.rise <= max_riser + 1e-12 or count == config.terraces
 
 
 @pytest.mark.parametrize("kind", TERRAIN_KINDS)
@@ -209,6 +225,18 @@ def test_merged_columns_rebuild_the_grid():
         assert np.all(rebuilt[i0:i1, j0:j1] == 0)  # no overlaps
         rebuilt[i0:i1, j0:j1] = level
     assert np.array_equal(rebuilt, levels)
+
+
+def test_stacked_columns_rebuild_the_grid_with_fewer_boxes():
+    levels = HillyTerrain(HillyConfig(z_scale=0.3, octaves=2.5, seed=7)).levels
+    assert levels.max() > 5
+    rebuilt = np.zeros_like(levels)
+    for i0, i1, j0, j1, level in superlevel_rectangles(levels):
+        assert np.all(levels[i0:i1, j0:j1] >= level)  # never above a cell it covers
+        rebuilt[i0:i1, j0:j1] = np.maximum(rebuilt[i0:i1, j0:j1], level)
+    assert np.array_equal(rebuilt, levels)
+    assert len(superlevel_rectangles(levels)) < len(merge_equal_cells(levels))
+    assert superlevel_rectangles(np.zeros((4, 4), np.int64)) == []
 
 
 def test_hill_mesh_height_is_the_triangulated_surface():

@@ -11,10 +11,15 @@ robot spawns on flat ground and the tile joins the surrounding ground.
 Drake has no height field, so two representations, each with its own exact
 height function:
 
-- ``columns`` (default; point contact): one box column per run of cells of
-  equal height, heights quantised to ``height_resolution``; ``height()`` is
-  piecewise constant per cell. Runs of equal cells are merged into rectangles
-  because anchored-geometry cost grows quadratically with the count.
+- ``columns`` (default; point contact): heights quantised to
+  ``height_resolution``; ``height()`` is piecewise constant per cell. The
+  columns are stacked superlevel sets: for each level l, boxes from below the
+  ground up to l cover the cells of level >= l (merged into rectangles), so a
+  cell's height is the tallest box over it. Why stacked and not one box per
+  region of equal height: a rectangle may run across the higher cells inside
+  its level, so the count drops by a third (measured over SR 0.1 draws: 259
+  against 384 boxes per tile), and anchored-geometry memory and build time
+  grow quadratically with the count per plant.
 - ``mesh`` (rigid hydroelastic): one triangulated surface through the cell
   corners; ``height()`` interpolates linearly on the same triangles. It needs
   compliant-hydroelastic feet and ``contact_model="hydroelastic_with_fallback"``
@@ -120,6 +125,20 @@ def merge_equal_cells(levels: np.ndarray) -> list[tuple[int, int, int, int, int]
     return out
 
 
+def superlevel_rectangles(levels: np.ndarray) -> list[tuple[int, int, int, int, int]]:
+    """Rectangles (i0, i1, j0, j1, level), half-open, whose stacked union is the grid.
+
+    For each level l >= 1 the cells of level >= l are merged into rectangles
+    (``merge_equal_cells`` on that mask); the tallest rectangle over a cell is
+    the cell's level. Rectangles of one level never overlap each other.
+    """
+    out = []
+    for level in range(1, int(levels.max(initial=0)) + 1):
+        mask = (levels >= level).astype(np.int64)
+        out += [(i0, i1, j0, j1, level) for i0, i1, j0, j1, _ in merge_equal_cells(mask)]
+    return out
+
+
 class HillyTerrain(Terrain):
     name = "hilly"
 
@@ -185,10 +204,11 @@ class HillyTerrain(Terrain):
         return self.half
 
     def column_boxes(self) -> list[tuple[np.ndarray, np.ndarray]]:
-        """(centre (3), size (3)) of every merged column, tile-centred."""
+        """(centre (3), size (3)) of every stacked column, tile-centred: the rectangles of
+        ``superlevel_rectangles`` reaching from below the ground to their level."""
         q = self.config.height_resolution
         boxes = []
-        for i0, i1, j0, j1, level in merge_equal_cells(self.levels):
+        for i0, i1, j0, j1, level in superlevel_rectangles(self.levels):
             top = level * q
             x0, x1 = i0 * self.cell - self.half, i1 * self.cell - self.half
             y0, y1 = j0 * self.cell - self.half, j1 * self.cell - self.half
