@@ -239,6 +239,20 @@ def test_stacked_columns_rebuild_the_grid_with_fewer_boxes():
     assert superlevel_rectangles(np.zeros((4, 4), np.int64)) == []
 
 
+def test_steep_hills_coarsen_their_quantum_to_stay_under_max_columns():
+    steep = HillyConfig(z_scale=0.6, octaves=4.0, lacunarity=3.0, gain=0.8, num_samples=80.0, seed=2)
+    assert len(HillyTerrain(steep).column_boxes()) > 400  # what the cap below must cut
+    t = HillyTerrain(dataclasses.replace(steep, max_columns=400))
+    assert len(t.column_boxes()) <= 400
+    doublings = np.log2(t.height_quantum / steep.height_resolution)
+    assert doublings >= 1 and doublings == round(doublings)
+    h = t.height(np.random.default_rng(1).uniform(-4, 4, size=(3000, 2)))
+    assert np.allclose(np.round(h / t.height_quantum) * t.height_quantum, h)
+    assert check_geometry_matches_height(t, _probe_points(t, 120, 4)) == []
+    with pytest.raises(ValueError, match=r"max_columns.*\[100, 100000\]"):
+        HillyConfig(max_columns=10)
+
+
 def test_hill_mesh_height_is_the_triangulated_surface():
     t = HillyTerrain(HillyConfig(representation="mesh", z_scale=0.5, octaves=2, seed=4))
     verts, faces = t.surface_mesh()

@@ -19,7 +19,12 @@ height function:
   region of equal height: a rectangle may run across the higher cells inside
   its level, so the count drops by a third (measured over SR 0.1 draws: 259
   against 384 boxes per tile), and anchored-geometry memory and build time
-  grow quadratically with the count per plant.
+  grow quadratically with the count per plant. A tile never has more than
+  ``max_columns``: where the field would need more, the height quantum doubles
+  from ``height_resolution`` until it fits (``height_quantum``; only steep,
+  high hills at large SR, e.g. 4 022 columns at 1 cm, 1 038 at 4 cm), so one
+  draw cannot take a training worker's memory (1 500 boxes in a plant are
+  about 0.5 GB, 4 000 about 3 GB).
 - ``mesh`` (rigid hydroelastic): one triangulated surface through the cell
   corners; ``height()`` interpolates linearly on the same triangles. It needs
   compliant-hydroelastic feet and ``contact_model="hydroelastic_with_fallback"``
@@ -68,7 +73,10 @@ class HillyConfig:
     blend: float = 0.4
     """Distance over which the hills fade in from the pad and out to the border, m."""
     height_resolution: float = 0.01
-    """Height quantum of the columns, m (columns only)."""
+    """Finest height quantum of the columns, m (columns only; see ``max_columns``)."""
+    max_columns: int = 1500
+    """Most stacked columns in the tile (columns only): the quantum doubles from
+    ``height_resolution`` until the columns fit."""
     representation: str = "columns"
     """'columns' (point contact, default) or 'mesh' (rigid hydroelastic)."""
 
@@ -84,6 +92,8 @@ class HillyConfig:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and np.isfinite(v) and lo <= v <= hi):
                 raise ValueError(f"hilly terrain {name}: must be a finite number in [{lo:g}, {hi:g}], got {v!r}")
+        if not (isinstance(self.max_columns, int) and 100 <= self.max_columns <= 100_000):
+            raise ValueError(f"hilly terrain max_columns: must be an integer in [100, 100000], got {self.max_columns!r}")
         if self.tile_size / 2 < self.spawn_half_width + 2 * self.blend:
             raise ValueError(f"hilly terrain tile_size: must be >= 2 (spawn_half_width + 2 blend), got {self.tile_size!r}")
 
@@ -152,8 +162,14 @@ class HillyTerrain(Terrain):
         corners = np.arange(c.cells + 1) * self.cell - self.half
         if c.representation == "columns":
             raw = self.raw_height(self._grid(centers)).reshape(c.cells, c.cells)
-            self.levels = np.round(raw / c.height_resolution).astype(np.int64)
-            self.cell_heights = self.levels * c.height_resolution
+            self.height_quantum = c.height_resolution
+            while True:
+                self.levels = np.round(raw / self.height_quantum).astype(np.int64)
+                self._rectangles = superlevel_rectangles(self.levels)
+                if len(self._rectangles) <= c.max_columns:
+                    break
+                self.height_quantum *= 2.0
+            self.cell_heights = self.levels * self.height_quantum
         else:
             self.corner_heights = self.raw_height(self._grid(corners)).reshape(c.cells + 1, c.cells + 1)
 
@@ -206,9 +222,9 @@ class HillyTerrain(Terrain):
     def column_boxes(self) -> list[tuple[np.ndarray, np.ndarray]]:
         """(centre (3), size (3)) of every stacked column, tile-centred: the rectangles of
         ``superlevel_rectangles`` reaching from below the ground to their level."""
-        q = self.config.height_resolution
+        q = self.height_quantum
         boxes = []
-        for i0, i1, j0, j1, level in superlevel_rectangles(self.levels):
+        for i0, i1, j0, j1, level in self._rectangles:
             top = level * q
             x0, x1 = i0 * self.cell - self.half, i1 * self.cell - self.half
             y0, y1 = j0 * self.cell - self.half, j1 * self.cell - self.half
