@@ -226,6 +226,10 @@ def test_smoke_training_checkpoints_and_resumes(tmp_path, capsys):
     metrics = _metrics(run_dir)
     assert [m["iteration"] for m in metrics] == [1, 2, 3, 4]
     assert all(np.isfinite(m["loss/value"]) and m["perf/samples_per_s"] > 0 for m in metrics)
+    # Falls per simulated minute on each terrain kind the smoke config draws (flat and stairs).
+    rates = {k: v for k, v in metrics[-1].items() if k.startswith("episode/falls_per_minute/")}
+    assert rates and set(rates) <= {"episode/falls_per_minute/flat", "episode/falls_per_minute/stairs"}
+    assert all(np.isfinite(v) and v >= 0 for v in rates.values())
     assert all(f"reward/{t}" in metrics[-1] for t in REWARD_TERMS)
     assert all(np.isfinite(m["reward/alive_return"]) for m in metrics)
     assert {"tracking/planar_speed_ratio/a1", "tracking/planar_speed_ratio/anymal_c"} <= set(metrics[-1])
@@ -414,6 +418,10 @@ def test_episodes_say_what_ended_them_early():
     result = RolloutWorker(WorkerSpec(config_to_dict(config), 0, 1, seed=2)).collect(request)
     assert result.episodes and all(e["terminated"] and e["termination_cause"] == "self_collision"
                                    for e in result.episodes)
+    # The falls are counted on the terrain kind they happened on, with the env-seconds spent there.
+    kinds = {e["terrain"] for e in result.episodes}
+    assert result.stats["terrain_falls"] == {k: sum(e["terrain"] == k for e in result.episodes) for k in kinds}
+    assert sum(result.stats["terrain_seconds"].values()) == pytest.approx(6 * 0.01)
     # Each of those terminations forfeits the rest of its 0.1 s episode for the curricula's scores.
     terminated = result.dones & ~result.timeouts
     lengths = [e["length"] for e in result.episodes]

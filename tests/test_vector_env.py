@@ -153,6 +153,12 @@ def test_vector_worker_returns_what_the_slot_worker_returns():
     assert np.allclose(a.rewards, np.maximum(a.reward_terms.sum(axis=2), 0) - 0.2 * terminated, atol=1e-6)
     assert len(a.episodes) == int(a.dones.sum())
     assert np.all(a.robot_ids == 0) and np.all(a.terrain_ids == 5)
+    # Per-terrain time and falls, as the slot worker counts them: every env-step, every early termination.
+    for result in (a, reference):
+        assert sum(result.stats["terrain_seconds"].values()) == pytest.approx(T * 3 * 0.01)
+        falls = sum(e["terminated"] for e in result.episodes)
+        assert sum(result.stats["terrain_falls"].values()) == falls
+        assert set(result.stats["terrain_falls"]) <= set(result.stats["terrain_seconds"])
     # The worlds are redrawn together every max(rebuild_period_s, episode_length_s) = 0.5 s = 50 steps.
     assert a.stats["builds"] == 2 and np.all(a.dones[49])
     # Same recipe, same streams: identical rollouts; the actions are sampled, not the mean.

@@ -206,6 +206,15 @@ class Runner:
             for cause in TERMINATION_CAUSES:
                 out[f"episode/terminated_by/{cause}"] = float(np.mean(
                     [e.get("termination_cause") == cause for e in episodes]))
+        # Falls per simulated minute on each terrain kind (episode/* above mixes the kinds).
+        seconds, falls = {}, {}
+        for r in results:
+            for kind, s in r.stats.get("terrain_seconds", {}).items():
+                seconds[kind] = seconds.get(kind, 0.0) + s
+            for kind, n in r.stats.get("terrain_falls", {}).items():
+                falls[kind] = falls.get(kind, 0) + n
+        for kind, s in seconds.items():
+            out[f"episode/falls_per_minute/{kind}"] = 60.0 * falls.get(kind, 0) / s
         out["sim/failures"] = sum(r.stats["sim_failures"] for r in results)
         out["sim/builds"] = sum(r.stats["builds"] for r in results)
         worker_seconds = [r.stats["seconds"] for r in results]

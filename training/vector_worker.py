@@ -32,6 +32,7 @@ from training.worker import (
     WorkerSpec,
     _DropHalfSpaceNotice,
     add_tracking_indicators,
+    count_terrain_time,
     draw_world,
     empty_rollout,
     empty_tracking,
@@ -93,6 +94,7 @@ class VectorRolloutWorker:
         tracking = empty_tracking(T, K)
         weights = self.config.rewards
         max_lin = (self.config.env.commands.v_x_max, self.config.env.commands.v_y_max)
+        terrain_seconds, terrain_falls = {}, {}
         for t in range(T):
             critic, history = env.observe()
             worlds = env.worlds
@@ -101,6 +103,8 @@ class VectorRolloutWorker:
             out["terrain_ids"][t] = [w.terrain_config_id for w in worlds]
             step = env.step()
             terminated = step.terminated & ~step.failed
+            if not step.failed.all():  # a failed step (all K fail together) says nothing about the terrain
+                count_terrain_time(terrain_seconds, terrain_falls, [w.terrain_kind for w in worlds], terminated, env.dt)
             # The paper's total: the 13 weighted terms (penalties times k_c) plus the one-off penalty
             # on early termination; nothing for a step whose simulation failed.
             reward = total_reward(dict(zip(REWARD_TERMS, step.reward_terms.T)), terminated, weights,
@@ -152,4 +156,5 @@ class VectorRolloutWorker:
             episodes=episodes,
             stats={"seconds": time.perf_counter() - start, "steps": T * K, "builds": env.builds - builds_before,
                    "sim_failures": env.failures - failures_before, "pid": os.getpid(),
-                   "worker": self.spec.index, "generation": self.spec.generation})
+                   "worker": self.spec.index, "generation": self.spec.generation,
+                   "terrain_seconds": terrain_seconds, "terrain_falls": terrain_falls})

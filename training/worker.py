@@ -145,6 +145,18 @@ def add_tracking_indicators(out: dict, tracking: dict, max_lin) -> None:
     out["nu_lin"][failed] = out["nu_zero"][failed] = np.nan
 
 
+def count_terrain_time(seconds: dict, falls: dict, kinds, terminated, dt: float) -> None:
+    """Add one step of every environment to per-terrain-kind env-seconds and falls (early terminations).
+
+    Falls per simulated minute on each kind is what a terrain curriculum is fighting: the episode
+    statistics alone mix the kinds and count an episode where it ends, not where time was spent.
+    """
+    for kind, fell in zip(kinds, terminated):
+        seconds[kind] = seconds.get(kind, 0.0) + dt
+        if fell:
+            falls[kind] = falls.get(kind, 0) + 1
+
+
 def terrain_lottery(kinds) -> tuple[list, np.ndarray]:
     """The paper's terrain family probabilities renormalised over `kinds`."""
     kinds = list(kinds)
@@ -215,12 +227,15 @@ class RolloutWorker:
         tracking = empty_tracking(T, K)
         weights = self.config.rewards
         max_lin = (self.config.env.commands.v_x_max, self.config.env.commands.v_y_max)
+        terrain_seconds, terrain_falls = {}, {}
         for t in range(T):
             for k, slot in enumerate(self.slots):
                 critic, history = self._next_obs[k]
                 world = slot.world
                 step = slot.step()
                 terminated = step.terminated and not step.failed
+                if not step.failed:
+                    count_terrain_time(terrain_seconds, terrain_falls, [world.terrain_kind], [terminated], slot.dt)
                 # The paper's total: the 13 weighted terms (penalties times k_c) plus the one-off penalty
                 # on early termination.
                 reward = 0.0 if step.failed else float(total_reward(
@@ -264,4 +279,5 @@ class RolloutWorker:
             episodes=episodes,
             stats={"seconds": elapsed, "steps": T * K, "builds": sum(s.builds for s in self.slots) - builds_before,
                    "sim_failures": sum(s.failures for s in self.slots) - failures_before, "pid": os.getpid(),
-                   "worker": self.spec.index, "generation": self.spec.generation})
+                   "worker": self.spec.index, "generation": self.spec.generation,
+                   "terrain_seconds": terrain_seconds, "terrain_falls": terrain_falls})
