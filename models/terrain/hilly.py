@@ -15,7 +15,8 @@ height function:
   ``height_resolution``; ``height()`` is piecewise constant per cell. The
   columns are stacked superlevel sets: for each level l, boxes from below the
   ground up to l cover the cells of level >= l (merged into rectangles), so a
-  cell's height is the tallest box over it. Why stacked and not one box per
+  cell's height is the tallest box over it (overlapping boxes, as the stairs'
+  and slopes' concentric ones). Why stacked and not one box per
   region of equal height: a rectangle may run across the higher cells inside
   its level, so the count drops by a third (measured over SR 0.1 draws: 259
   against 384 boxes per tile), and anchored-geometry memory and build time
@@ -23,8 +24,9 @@ height function:
   ``max_columns``: where the field would need more, the height quantum doubles
   from ``height_resolution`` until it fits (``height_quantum``; only steep,
   high hills at large SR, e.g. 4 022 columns at 1 cm, 1 038 at 4 cm), so one
-  draw cannot take a training worker's memory (1 500 boxes in a plant are
-  about 0.5 GB, 4 000 about 3 GB).
+  draw cannot take a training worker's memory (measured: a plant of two hill
+  tiles at SR 1.0, 1 575 geometries, 0.55 GB; quadratic growth puts 4 000 at
+  about 3.5 GB).
 - ``mesh`` (rigid hydroelastic): one triangulated surface through the cell
   corners; ``height()`` interpolates linearly on the same triangles. It needs
   compliant-hydroelastic feet and ``contact_model="hydroelastic_with_fallback"``
