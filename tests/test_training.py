@@ -5,6 +5,7 @@ import dataclasses
 import json
 import os
 import signal
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -53,17 +54,17 @@ def test_shipped_configs_load_with_the_papers_numbers():
     assert named_config("ppal").env.robots == ["a1", "aliengo", "anymal_b", "anymal_c"]
 
 
-REPO = __import__("pathlib").Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[1]
 
 
-@pytest.mark.parametrize("path", sorted((REPO / "training" / "configs").glob("*.yaml")), ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", sorted((ROOT / "training" / "configs").glob("*.yaml")), ids=lambda p: p.stem)
 def test_every_committed_stage_config_loads_and_starts_from_a_committed_checkpoint(path):
     """The stage configs are the training record docs/training.md reproduces: each must load, and a
     stage that starts from another's checkpoint must name one that is committed."""
     config = load_config(path)
     assert config.name == path.stem
     if config.runner.init_checkpoint:
-        assert (REPO / config.runner.init_checkpoint).is_file(), config.runner.init_checkpoint
+        assert (ROOT / config.runner.init_checkpoint).is_file(), config.runner.init_checkpoint
 
 
 def test_config_yaml_round_trip_and_errors_name_the_field(tmp_path):
