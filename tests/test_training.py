@@ -20,6 +20,7 @@ from diagrams.simulation import make_simulation_diagram
 from diagrams.standing import standing_joint_targets
 from models.reference_robots import reference_robot
 from models.terrain.factory import FlatConfig
+from systems.checkpoint import checkpoint_variant
 from systems.joint_pd_controller import JointPdController
 from systems.networks import make_networks
 from systems.reward import RewardSystem
@@ -34,6 +35,7 @@ from training.config import (
     validate,
 )
 from training.runner import Runner
+from training.warm_start import can_widen
 from training.worker import RolloutRequest, RolloutWorker, WorkerSpec
 
 
@@ -65,6 +67,8 @@ def test_every_committed_stage_config_loads_and_starts_from_a_committed_checkpoi
     assert config.name == path.stem
     if config.runner.init_checkpoint:
         assert (ROOT / config.runner.init_checkpoint).is_file(), config.runner.init_checkpoint
+        stored = checkpoint_variant(ROOT / config.runner.init_checkpoint)
+        assert stored == config.env.variant or (config.runner.init_widen_actor and can_widen(stored, config.env.variant))
 
 
 def test_config_yaml_round_trip_and_errors_name_the_field(tmp_path):

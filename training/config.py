@@ -120,6 +120,11 @@ class RunnerConfig:
     """Start a new run from the networks (weights and normalisers) of this model checkpoint (a model_N.pt
     or a shipped policy.pt) with a fresh optimiser and curricula, and the action std of this config
     (runner.action_std); '' starts from freshly initialised networks."""
+    init_widen_actor: bool = False
+    """Let init_checkpoint be a blind-actor, perceptive-critic checkpoint (moral_plus, moral) for a ppal
+    run: the actor's first layer gains the Hn inputs with zero weights, so it starts as exactly the
+    blind actor, and their normaliser starts from the critic's statistics of H (training/warm_start.py).
+    Without it a checkpoint of another variant is refused."""
     tensorboard: bool = True
     """Write TensorBoard scalars next to metrics.jsonl."""
     progress: bool = True
@@ -147,6 +152,8 @@ class RunnerConfig:
             raise ValueError(f"runner.backend: must be one of {BACKENDS}, got {self.backend!r}")
         if not (math.isfinite(self.action_std) and 0 < self.action_std <= 5):
             raise ValueError(f"runner.action_std: must be in (0, 5], got {self.action_std!r}")
+        if self.init_widen_actor and not self.init_checkpoint:
+            raise ValueError("runner.init_widen_actor: needs runner.init_checkpoint (the blind checkpoint to widen)")
         if not self.worker_timeout_s > 0:
             raise ValueError(f"runner.worker_timeout_s: must be > 0, got {self.worker_timeout_s!r}")
         if not (math.isfinite(self.mean_probe_seconds) and 0 < self.mean_probe_seconds <= 60):

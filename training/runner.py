@@ -37,7 +37,7 @@ import numpy as np
 import torch
 
 from diagrams.commands.output import to_plain
-from systems.checkpoint import atomic_torch_save, load_checkpoint, save_checkpoint
+from systems.checkpoint import atomic_torch_save, checkpoint_variant, load_checkpoint, save_checkpoint
 from systems.networks import NetworkConfig, make_networks
 from systems.reward_terms import REWARD_TERMS
 from training.checkpoint_files import checkpoint_file, checkpoint_iterations, latest_checkpoint
@@ -49,6 +49,7 @@ from training.mean_probe import probe_policy_mean
 from training.metrics import alive_return, estimator_errors, robot_groups, speed_ratios
 from training.pool import make_pool
 from training.ppo import PPO
+from training.warm_start import widen_actor_for_heightmap
 from training.worker import RolloutRequest, WorkerSpec, curriculum_snapshot, make_curricula
 
 HISTORY_SIZE = 270
@@ -333,7 +334,13 @@ class Runner:
     def _initialise_from(self, path) -> None:
         if not Path(path).is_file():
             raise ValueError(f"runner.init_checkpoint: no such file {path}")
-        networks, _, _ = load_checkpoint(path, self.config.env.variant)
+        variant, stored = self.config.env.variant, checkpoint_variant(path)
+        if stored != variant and self.config.runner.init_widen_actor:
+            networks = widen_actor_for_heightmap(load_checkpoint(path)[0], variant)
+            self.log(f"{stored} actor widened to {variant}'s: the Hn inputs' weights zero, their normaliser "
+                     f"from the critic's H statistics")
+        else:
+            networks, _, _ = load_checkpoint(path, variant)
         self.networks.load_state_dict(networks.state_dict())
         # Exploration is this run's choice: the action std starts at runner.action_std, not the checkpoint's.
         previous = float(self.networks.actor.std.detach().mean())

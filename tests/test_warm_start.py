@@ -1,0 +1,94 @@
+"""PPAL's networks started from a blind-actor checkpoint (training/warm_start.py, runner.init_widen_actor)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+import torch
+
+from systems.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
+from systems.networks import make_networks
+from training.config import named_config
+from training.runner import Runner
+from training.warm_start import can_widen, widen_actor_for_heightmap
+
+SCAN = slice(60, 168)  # Hn in PPAL's o^a: after v* (3), o^h (45), q^n (12); o_m* (17) follows
+
+
+def _trained_looking(variant: str, seed: int = 1):
+    """Networks whose normalisers have seen data, so copying statistics is actually tested."""
+    networks = make_networks(variant, seed)
+    g = torch.Generator().manual_seed(seed)
+    networks.train()
+    for normalizer in (networks.estimator_normalizer, networks.actor_normalizer, networks.critic_normalizer):
+        normalizer.update(3.0 * torch.randn(64, normalizer.size, generator=g) + torch.randn(normalizer.size, generator=g))
+    return networks
+
+
+def _blind_part(ppal_observation: torch.Tensor) -> torch.Tensor:
+    return torch.cat([ppal_observation[:, :SCAN.start], ppal_observation[:, SCAN.stop:]], dim=1)
+
+
+@pytest.mark.parametrize("source", ["moral_plus", "moral"])
+def test_the_widened_actor_acts_as_the_blind_one_whatever_the_scan(source):
+    blind = _trained_looking(source)
+    ppal = widen_actor_for_heightmap(blind, "ppal")
+    assert ppal.variant_name == "ppal" and ppal.actor.mlp.input_size == 185 and ppal.training
+    observation = torch.randn(32, 185, generator=torch.Generator().manual_seed(2)) * 2.0
+    torch.testing.assert_close(ppal.actor_mean(observation), blind.actor_mean(_blind_part(observation)))
+    # The scan changes nothing yet ...
+    other_scan = observation.clone()
+    other_scan[:, SCAN] += 0.5
+    torch.testing.assert_close(ppal.actor_mean(other_scan), ppal.actor_mean(observation))
+    # ... but its weights get gradients, so PPO can learn to use it.
+    ppal.actor(ppal.actor_normalizer(observation)).square().sum().backward()
+    first = ppal.actor.mlp.linear_layers()[0]
+    assert first.weight.grad[:, SCAN].abs().sum() > 0
+    # Estimator and critic are the source's; the scan's normaliser starts from the critic's H statistics.
+    for name in ("estimator", "estimator_normalizer", "critic_normalizer"):
+        for key, value in getattr(blind, name).state_dict().items():
+            assert torch.equal(getattr(ppal, name).state_dict()[key], value), (name, key)
+    for key, value in blind.critic.state_dict().items():
+        assert torch.equal(ppal.critic.state_dict()[key], value), key
+    critic_scan = blind.critic_normalizer
+    assert torch.equal(ppal.actor_normalizer.mean[SCAN], critic_scan.mean[-108:])
+    assert torch.equal(ppal.actor_normalizer.std[SCAN], critic_scan.std[-108:])
+    assert int(ppal.actor_normalizer.count) == int(blind.actor_normalizer.count) == 64
+
+
+@pytest.mark.parametrize(("source", "target"), [("moral_blind", "ppal"), ("ppal", "ppal"), ("moral_plus", "moral")])
+def test_widening_is_refused_where_it_does_not_apply(source, target):
+    assert not can_widen(source, target)
+    with pytest.raises(ValueError, match="runner.init_widen_actor.*moral_plus -> ppal"):
+        widen_actor_for_heightmap(make_networks(source, 0), target)
+
+
+def _ppal_run_config(tmp_path, **runner):
+    c = named_config("smoke")
+    env = dataclasses.replace(c.env, variant="ppal", robots=["a1"], terrain_kinds=["flat", "stairs"])
+    r = dataclasses.replace(c.runner, num_envs=2, steps_per_env=8, workers=1, iterations=1, tensorboard=False,
+                            action_std=0.2, **runner)
+    return dataclasses.replace(c, name="ppal_from_blind", env=env, runner=r)
+
+
+def test_a_ppal_run_starts_from_a_moral_plus_checkpoint_and_trains(tmp_path):
+    blind = _trained_looking("moral_plus")
+    path = save_checkpoint(tmp_path / "moral_plus.pt", blind, config={})
+    # Without the option, another variant's checkpoint is refused, as before.
+    with pytest.raises(CheckpointError, match="'moral_plus' but 'ppal'"):
+        Runner(_ppal_run_config(tmp_path, init_checkpoint=str(path)), tmp_path / "refused", log=lambda m: None)
+    with pytest.raises(ValueError, match="runner.init_widen_actor: needs runner.init_checkpoint"):
+        _ppal_run_config(tmp_path, init_widen_actor=True)
+
+    config = _ppal_run_config(tmp_path, init_checkpoint=str(path), init_widen_actor=True)
+    messages = []
+    with Runner(config, tmp_path / "run", log=messages.append) as runner:
+        observation = torch.randn(8, 185, generator=torch.Generator().manual_seed(3))
+        torch.testing.assert_close(runner.networks.actor_mean(observation), blind.actor_mean(_blind_part(observation)))
+        assert torch.allclose(runner.networks.actor.std, torch.full((12,), 0.2))
+        assert any("actor widened" in m for m in messages)
+        runner.train()
+    trained, _, _ = load_checkpoint(tmp_path / "run" / "checkpoints" / "model_000001.pt", "ppal")
+    first = trained.actor.mlp.linear_layers()[0]
+    assert first.weight[:, SCAN].abs().sum() > 0  # one PPO update already moved the scan's weights
