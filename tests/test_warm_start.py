@@ -4,13 +4,18 @@ from __future__ import annotations
 
 import dataclasses
 
+import numpy as np
 import pytest
 import torch
 
+from models.reference_robots import reference_robot
+from models.terrain.factory import make_terrain
 from systems.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from systems.networks import make_networks
 from training.config import named_config
+from training.env import World
 from training.runner import Runner
+from training.vector_env import VectorEnv
 from training.warm_start import can_widen, widen_actor_for_heightmap
 
 SCAN = slice(60, 168)  # Hn in PPAL's o^a: after v* (3), o^h (45), q^n (12); o_m* (17) follows
@@ -92,3 +97,24 @@ def test_a_ppal_run_starts_from_a_moral_plus_checkpoint_and_trains(tmp_path):
     trained, _, _ = load_checkpoint(tmp_path / "run" / "checkpoints" / "model_000001.pt", "ppal")
     first = trained.actor.mlp.linear_layers()[0]
     assert first.weight[:, SCAN].abs().sum() > 0  # one PPO update already moved the scan's weights
+
+
+def test_the_widened_controller_rolls_out_exactly_as_the_blind_one_on_stairs():
+    """The training rollout path (the vector env's numpy copies of the networks, the noisy scan in the
+    actor input, the seeded action noise) gives the same actions, to float32 rounding: the wider dot
+    products sum in another order (with the committed MorAL+ checkpoint they came out bit for bit)."""
+    blind = _trained_looking("moral_plus")
+    blind.eval()
+    ppal = widen_actor_for_heightmap(blind, "ppal")
+    ppal.eval()
+    smoke = named_config("smoke")
+    actions = []
+    for networks, variant in ((blind, "moral_plus"), (ppal, "ppal")):
+        world = World("anymal_c", 0, reference_robot("anymal_c"), "stairs", 0, make_terrain("stairs", 0.5, 3))
+        env = VectorEnv(smoke.env, smoke.rewards, networks, variant, 1)
+        env.build([world])
+        env.reset(0, 11)
+        env.refresh()
+        actions.append(np.array([env.step().action[0] for _ in range(10)]))
+    assert np.abs(actions[0]).max() > 0
+    np.testing.assert_allclose(actions[1], actions[0], rtol=0, atol=1e-5)
