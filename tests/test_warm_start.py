@@ -69,7 +69,7 @@ def test_widening_is_refused_where_it_does_not_apply(source, target):
         widen_actor_for_heightmap(make_networks(source, 0), target)
 
 
-def _ppal_run_config(tmp_path, **runner):
+def _ppal_run_config(**runner):
     c = named_config("smoke")
     env = dataclasses.replace(c.env, variant="ppal", robots=["a1"], terrain_kinds=["flat", "stairs"])
     r = dataclasses.replace(c.runner, num_envs=2, steps_per_env=8, workers=1, iterations=1, tensorboard=False,
@@ -82,11 +82,11 @@ def test_a_ppal_run_starts_from_a_moral_plus_checkpoint_and_trains(tmp_path):
     path = save_checkpoint(tmp_path / "moral_plus.pt", blind, config={})
     # Without the option, another variant's checkpoint is refused, as before.
     with pytest.raises(CheckpointError, match="'moral_plus' but 'ppal'"):
-        Runner(_ppal_run_config(tmp_path, init_checkpoint=str(path)), tmp_path / "refused", log=lambda m: None)
+        Runner(_ppal_run_config(init_checkpoint=str(path)), tmp_path / "refused", log=lambda m: None)
     with pytest.raises(ValueError, match="runner.init_widen_actor: needs runner.init_checkpoint"):
-        _ppal_run_config(tmp_path, init_widen_actor=True)
+        _ppal_run_config(init_widen_actor=True)
 
-    config = _ppal_run_config(tmp_path, init_checkpoint=str(path), init_widen_actor=True)
+    config = _ppal_run_config(init_checkpoint=str(path), init_widen_actor=True)
     messages = []
     with Runner(config, tmp_path / "run", log=messages.append) as runner:
         observation = torch.randn(8, 185, generator=torch.Generator().manual_seed(3))

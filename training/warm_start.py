@@ -47,9 +47,8 @@ def widen_actor_for_heightmap(source: ControllerNetworks, target_variant: str) -
         raise ValueError(f"runner.init_widen_actor: cannot widen {source.variant_name!r} networks into "
                          f"{target_variant!r}; it applies to a blind actor with a perceptive critic: {allowed}")
     target = make_networks(target_variant, seed=0, config=source.config)
-    for name in ("estimator", "estimator_normalizer", "critic_normalizer"):
+    for name in ("estimator", "critic", "estimator_normalizer", "critic_normalizer"):
         getattr(target, name).load_state_dict(getattr(source, name).state_dict())
-    target.critic.load_state_dict(source.critic.state_dict())
 
     # Where each of the blind actor's inputs sits in the widened input (the layouts share every name but Hn's).
     source_layout = actor_observation_layout(source.variant_name)
