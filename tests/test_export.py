@@ -148,3 +148,25 @@ def test_readme_splits_the_tracking_rmse():
     assert "| a1 | 0.200 / 0.080 / 0.060 | 0.100 / 0.050 / 0.010 | 0.300 / 0.200 / 0.150 |" in lines
     assert not any(line.startswith("| laikago") for line in lines)  # nothing settled: no row
     assert _settled_table({**results, "rows": results["rows"][1:]}) == []
+
+
+def test_a_stage_started_from_an_exported_controller_carries_its_record(two_stage_run, tmp_path):
+    """A run whose init_checkpoint is a shipped policy.pt: its lineage ends there, but the export keeps that
+    controller's own training record and adds it to the lineage's totals."""
+    shipped = tmp_path / "shipped"
+    first = export_run(two_stage_run / "two", shipped)
+    with Runner(_tiny("stage_three", init_checkpoint=str(shipped / "policy.pt")), tmp_path / "three",
+                log=lambda m: None) as runner:
+        runner.train()
+    summary = export_run(tmp_path / "three", tmp_path / "out")
+    assert [s["config_name"] for s in summary["stages"]] == ["stage_three"] and summary["total_samples"] == 32
+    start = summary["started_from"]
+    assert start["checkpoint"] == str(shipped / "policy.pt")
+    assert start["training"]["stages"] == json.loads(json.dumps(first["stages"]))
+    assert summary["lineage_samples"] == 32 + 64
+    assert summary["lineage_wall_seconds"] == pytest.approx(
+        summary["total_wall_seconds"] + first["total_wall_seconds"])
+    readme = (tmp_path / "out" / "README.md").read_text()
+    assert f"the first from `{shipped / 'policy.pt'}` (itself 0.00 M samples" in readme
+    # Started from a run's checkpoint (stage two) or from scratch (stage one): no such record.
+    assert "started_from" not in first and "started_from" not in export_run(two_stage_run / "one", tmp_path / "x")

@@ -10,7 +10,10 @@ What lands in the destination (``ppal export RUN_DIR``):
   ``--init-checkpoint`` from another run's checkpoint continues that run's
   *lineage*, which is followed back while the earlier run directory exists):
   iterations, samples, wall time, samples/s, settings, the machine, and the
-  averages of the last iterations.
+  averages of the last iterations. A first stage started from an exported
+  ``policy.pt`` (no run directory behind it) keeps that export's own record
+  under ``started_from``, and ``lineage_samples`` / ``lineage_wall_seconds``
+  count both.
 - ``training_curve.png``: rewards, the fraction of the commanded motion achieved,
   the penalty curriculum, episode length, terminations, learning rate, action std
   and estimator loss against samples, every stage of the lineage.
@@ -127,9 +130,34 @@ def _last_probe(rows: list[dict]) -> dict | None:
     return {"iteration": last["iteration"], **{k.split("/", 1)[1]: last.get(k) for k in PROBE_KEYS}}
 
 
-def summarize(stages: list[Stage], status: str | None = None) -> dict:
+def exported_start(stages: list[Stage]) -> dict | None:
+    """Where the oldest stage's lineage goes on when it started from an *exported* controller.
+
+    A stage whose ``runner.init_checkpoint`` names a shipped ``policy.pt`` rather than a run's
+    ``model_N.pt`` ends :func:`lineage`, but its weights had a training of their own: that export's
+    record, read from the ``extra.training`` inside the file (the record of exactly those weights, even if
+    ``training.json`` beside it was rewritten since). None when the oldest stage started from scratch,
+    from a run's checkpoint, or from a file with no record."""
+    init = stages[0].config.get("runner", {}).get("init_checkpoint") or ""
+    if not init or not Path(init).is_file() or checkpoint_iteration(Path(init)) is not None:
+        return None
+    payload = torch.load(init, map_location="cpu", weights_only=True)
+    record = (payload.get("extra") or {}).get("training")
+    return {"checkpoint": init, "training": record} if isinstance(record, dict) else None
+
+
+def _lineage_totals(summary: dict) -> tuple[int, float]:
+    """Samples and training seconds of an export's whole lineage, its exported start's included."""
+    start = (summary.get("started_from") or {}).get("training")
+    samples, seconds = _lineage_totals(start) if start else (0, 0.0)
+    return samples + summary["total_samples"], seconds + summary["total_wall_seconds"]
+
+
+def summarize(stages: list[Stage], status: str | None = None, started_from: dict | None = None) -> dict:
     """training.json's content (plain data); `status` is the exporter's one-paragraph verdict, shown at
-    the top of the README (e.g. that the controller is partial, and why)."""
+    the top of the README (e.g. that the controller is partial, and why); `started_from` is
+    :func:`exported_start`'s record of the exported controller the first stage began from (kept whole,
+    with ``lineage_samples`` / ``lineage_wall_seconds`` adding it to the totals)."""
     out_stages, total_samples, total_seconds = [], 0, 0.0
     for s in stages:
         iterations = len(s.metrics)
@@ -157,9 +185,12 @@ def summarize(stages: list[Stage], status: str | None = None) -> dict:
             "policy_mean": _last_probe(s.metrics),
             "probe_seconds": float(sum(r.get("policy_mean/seconds", 0.0) for r in s.metrics)),
         })
-    return {"variant": stages[-1].config["env"]["variant"], "status": status or None,
-            "stages": out_stages, "total_samples": total_samples,
-            "total_wall_seconds": total_seconds, "machine": _machine(),
+    summary = {"variant": stages[-1].config["env"]["variant"], "status": status or None,
+               "stages": out_stages, "total_samples": total_samples, "total_wall_seconds": total_seconds}
+    if started_from:
+        summary["started_from"] = started_from
+        summary["lineage_samples"], summary["lineage_wall_seconds"] = _lineage_totals(summary)
+    return {**summary, "machine": _machine(),
             "note": "wall_seconds sums the iterations' time (collection + PPO update), probe_seconds the "
                     "policy-mean probes' (policy_mean: the last one); machine is where the export ran, which is "
                     "where the last stage trained unless it was copied"}
@@ -318,7 +349,7 @@ def export_run(run_dir, destination, iteration: int | None = None, status: str |
     load_checkpoint(source)  # refuses a checkpoint that would not load later
 
     stages = lineage(run_dir, iteration)
-    summary = summarize(stages, status)
+    summary = summarize(stages, status, exported_start(stages))
     destination.mkdir(parents=True, exist_ok=True)
 
     payload = torch.load(source, map_location="cpu", weights_only=True)

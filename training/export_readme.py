@@ -107,6 +107,20 @@ def write_readme(destination) -> Path:
     return path
 
 
+def _start_clause(summary: dict, hours) -> str:
+    """", from <exported controller>, itself ...": the lineage before the first stage, when it began from an
+    export (training/export.py exported_start), with the totals of the whole lineage."""
+    start = summary.get("started_from")
+    if not start:
+        return ""
+    record = start["training"]
+    samples = record.get("lineage_samples", record["total_samples"])
+    seconds = record.get("lineage_wall_seconds", record["total_wall_seconds"])
+    return (f", the first from `{start['checkpoint']}` (itself {samples / 1e6:.2f} M samples and {hours(seconds)}; "
+            f"its record is `started_from` in training.json): {summary['lineage_samples'] / 1e6:.2f} M samples "
+            f"and {hours(summary['lineage_wall_seconds'])} in all")
+
+
 def _readme(summary: dict, destination: Path) -> str:
     def hours(s):
         return f"{s / 3600:.1f} h"
@@ -124,7 +138,7 @@ def _readme(summary: dict, destination: Path) -> str:
         lines += [f"**Status:** {summary['status']}", ""]
     lines += ["## How it was trained", "",
              (f"{summary['total_samples'] / 1e6:.2f} M samples in {hours(summary['total_wall_seconds'])} of "
-             f"training time, in {len(summary['stages'])} stage(s):"), "",
+             f"training time, in {len(summary['stages'])} stage(s){_start_clause(summary, hours)}:"), "",
              ("| stage | config | iterations | samples | wall time | samples/s | envs x steps | workers | "
              "lin_vel/step (last 20) | episode s | terminated | policy mean: planar / yaw / falls (iteration) |"),
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
