@@ -65,3 +65,14 @@ def test_bad_directories_are_refused_with_the_field_named(tmp_path, capsys):
         load_shipped(tmp_path)
     assert main(["compare", str(tmp_path)]) == 2
     assert "controllers:" in capsys.readouterr().err
+
+
+def test_the_committed_comparison_page_matches_the_committed_reports(monkeypatch):
+    """docs/comparison.md is `ppal compare --out docs/comparison.md` of the shipped controllers as committed:
+    re-exporting a controller without regenerating the page fails here."""
+    from training.commands.compare import default_controllers
+
+    root = CHECKPOINTS.parent
+    monkeypatch.chdir(root)
+    page = root / "docs" / "comparison.md"
+    assert page.read_text() == comparison_markdown([load_shipped(d) for d in default_controllers()]) + "\n"
