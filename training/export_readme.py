@@ -113,9 +113,9 @@ def _start_clause(summary: dict, hours) -> str:
     start = summary.get("started_from")
     if not start:
         return ""
-    record = start["training"]
-    samples = record.get("lineage_samples", record["total_samples"])
-    seconds = record.get("lineage_wall_seconds", record["total_wall_seconds"])
+    # What came before the first stage: the lineage's totals less this export's own stages.
+    samples = summary["lineage_samples"] - summary["total_samples"]
+    seconds = summary["lineage_wall_seconds"] - summary["total_wall_seconds"]
     return (f", the first from `{start['checkpoint']}` (itself {samples / 1e6:.2f} M samples and {hours(seconds)}; "
             f"its record is `started_from` in training.json): {summary['lineage_samples'] / 1e6:.2f} M samples "
             f"and {hours(summary['lineage_wall_seconds'])} in all")

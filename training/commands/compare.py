@@ -41,7 +41,7 @@ def run(args) -> int:
         raise ValueError("controllers: none given and no checkpoints/<variant>/evaluation/ in the repository")
     controllers = [load_shipped(d) for d in directories]
     if args.out is not None:
-        write_comparison(directories, args.out)
+        write_comparison(controllers, args.out)
         human = f"comparison of {len(directories)} controller(s) written to {args.out}"
     else:
         human = comparison_markdown(controllers)

@@ -21,6 +21,10 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
+from training.evaluation.plots import RMSE_COLUMNS
+from training.export import STANDARD_EVALUATIONS, TERRAIN_EVALUATIONS, _atomic
+from training.export_readme import _robot_label
+
 VARIANT_LABELS = {"moral": "MorAL", "moral_blind": "MorAL_blind", "moral_plus": "MorAL+", "ppal": "PPAL"}
 """How the paper names each variant."""
 
@@ -42,8 +46,8 @@ PAPER_HARDWARE = {
 """The paper's hardware RMSEs (m/s, rad/s), shown beside ours for reference; PPAL was not run with the payload
 on rough ground."""
 
-RMSE_KEYS = ("rmse_v_x", "rmse_v_y", "rmse_v_yaw", "rmse_e_x", "rmse_e_y", "rmse_e_z")
-EVALUATIONS = ("success_80", "success", "tracking_flat", "tracking_rough", "stairs")
+EVALUATIONS = (*STANDARD_EVALUATIONS, *TERRAIN_EVALUATIONS)
+"""The reports ``ppal export --evaluate`` writes, which the page reads."""
 
 
 @dataclass
@@ -119,7 +123,7 @@ def _tracking_tables(controllers: list[ShippedResults]) -> list[str]:
                     continue
                 r = rows[0]
                 lines.append(f"| {c.label} | {terrain} | {_sr(r)} | {r['falls']}/{r['segments']} | "
-                             + " | ".join(_fmt(r.get(k)) for k in RMSE_KEYS) + f" | {paper_text} |")
+                             + " | ".join(_fmt(r.get(k)) for k in RMSE_COLUMNS) + f" | {paper_text} |")
         lines.append("")
     return lines + _settings_note(controllers, "tracking_flat") + _settings_note(controllers, "tracking_rough")
 
@@ -129,8 +133,7 @@ def _success_table(controllers: list[ShippedResults]) -> list[str]:
     for c in controllers:
         for name in ("success_80", "success"):
             robots += [r["robot"] for r in c.results.get(name, {}).get("rows", []) if r["robot"] not in robots]
-    unseen = {"laikago"}
-    head = " | ".join(f"{r}{' (unseen)' if r in unseen else ''}: SR*, falls, v_x" for r in robots)
+    head = " | ".join(f"{_robot_label(r)}: SR*, falls, v_x" for r in robots)
     lines = [f"| controller | command ranges | {head} |", "|---|---|" + "---|" * len(robots)]
     for name, ranges in (("success_80", "80 %"), ("success", "100 %")):
         for c in controllers:
@@ -139,6 +142,12 @@ def _success_table(controllers: list[ShippedResults]) -> list[str]:
                      f"{_fmt(by_robot[r]['rmse_v_x'])}" if r in by_robot else "not evaluated" for r in robots]
             lines.append(f"| {c.label} | {ranges} | " + " | ".join(cells) + " |")
     return lines + [""] + _settings_note(controllers, "success_80") + _settings_note(controllers, "success")
+
+
+def _pooled_sr(rows) -> str:
+    """SR* (falls / segments) of stair-grid cells taken together."""
+    successes, segments, falls = (sum(r[k] for r in rows) for k in ("successes", "segments", "falls"))
+    return f"{successes / segments:.2f} ({falls}/{segments})"
 
 
 def _stairs_table(controllers: list[ShippedResults]) -> list[str]:
@@ -152,13 +161,8 @@ def _stairs_table(controllers: list[ShippedResults]) -> list[str]:
         if not rows:
             lines.append(f"| {c.label} | not evaluated |" + " |" * len(heights))
             continue
-
-        def total(rs):
-            succ, n, falls = (sum(r[k] for r in rs) for k in ("successes", "segments", "falls"))
-            return f"{succ / n:.2f} ({falls}/{n})"
-
-        lines.append(f"| {c.label} | {total(rows)} | "
-                     + " | ".join(total([r for r in rows if r["max_height"] == h]) for h in heights) + " |")
+        lines.append(f"| {c.label} | {_pooled_sr(rows)} | "
+                     + " | ".join(_pooled_sr([r for r in rows if r["max_height"] == h]) for h in heights) + " |")
     return lines + [""] + _settings_note(controllers, "stairs")
 
 
@@ -189,14 +193,12 @@ def comparison_markdown(controllers: list[ShippedResults]) -> str:
     return "\n".join(lines)
 
 
-def write_comparison(directories, out) -> Path:
-    """Load every directory's reports and write the comparison page to `out` (tmp + rename)."""
-    controllers = [load_shipped(d) for d in directories]
+def write_comparison(controllers: list[ShippedResults], out) -> Path:
+    """Write the comparison page of the loaded `controllers` to `out` (tmp + rename)."""
     if not controllers:
         raise ValueError("controllers: give at least one exported controller directory")
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(out.name + ".tmp")
-    tmp.write_text(comparison_markdown(controllers) + "\n")
-    tmp.replace(out)
+    text = comparison_markdown(controllers) + "\n"
+    _atomic(out, lambda tmp: Path(tmp).write_text(text))
     return out
