@@ -134,6 +134,10 @@ class RunnerConfig:
     deployment execute) and log policy_mean/* metrics (training/mean_probe.py); 0: never. The
     tracking/ metrics are measured under the exploration noise, which can walk for a policy whose mean
     stands. Observes only, so a resumed run may change it."""
+    keep_best: bool = True
+    """With mean_probe_every: also checkpoint the iteration of the best-scoring probe and keep it from
+    pruning (checkpoints/best.json; training/best_checkpoint.py), so a peak of the policy mean survives
+    the iterations after it. Observes only, so a resumed run may change it."""
     mean_probe_envs: int = 48
     """Environments of a policy-mean probe, drawn from the curricula as they stand."""
     mean_probe_seconds: float = 4.0

@@ -41,6 +41,7 @@ import numpy as np
 import torch
 import yaml
 
+from training.best_checkpoint import read_best
 from training.checkpoint_files import checkpoint_file, checkpoint_iteration, checkpoint_iterations
 
 SUMMARY_WINDOW = 20
@@ -327,8 +328,9 @@ def evaluate_shipped(destination, segments: int | None = None, seconds: float | 
     return out
 
 
-def export_run(run_dir, destination, iteration: int | None = None, status: str | None = None) -> dict:
-    """Copy checkpoint `iteration` (default: the newest) of `run_dir` to `destination`; see the module docstring.
+def export_run(run_dir, destination, iteration: int | str | None = None, status: str | None = None) -> dict:
+    """Copy checkpoint `iteration` (default: the newest; 'best': the best policy-mean probe's, per
+    checkpoints/best.json) of `run_dir` to `destination`; see the module docstring.
 
     Returns the training summary. Files are written atomically (tmp + rename); nothing in `run_dir` changes.
     """
@@ -341,6 +343,12 @@ def export_run(run_dir, destination, iteration: int | None = None, status: str |
     available = checkpoint_iterations(checkpoint_dir, "model")
     if not available:
         raise ValueError(f"run_dir: no model_*.pt checkpoint in {checkpoint_dir}")
+    if iteration == "best":
+        best = read_best(checkpoint_dir)
+        if best is None:
+            raise ValueError(f"--iteration: best: {run_dir} has no checkpoints/best.json (runner.keep_best "
+                             "with runner.mean_probe_every writes it)")
+        iteration = best["iteration"]
     if iteration is None:
         iteration = available[-1]
     elif iteration not in available:

@@ -24,6 +24,7 @@ import time
 import numpy as np
 import torch
 
+from training.best_checkpoint import probe_score
 from training.config import TrainConfig, config_to_dict
 from training.metrics import estimator_errors, robot_groups, speed_ratios
 from training.worker import RolloutRequest, WorkerSpec
@@ -36,7 +37,8 @@ def probe_policy_mean(config: TrainConfig, networks, snapshot: dict, iteration: 
                       penalty_scale: float = 1.0) -> dict:
     """``policy_mean/*`` metrics of `networks`' action mean over the environments `snapshot` draws:
     the planar-speed and yaw-rate ratios (overall and per reference robot, as ``tracking/``), the
-    estimator RMSE, falls per environment and the probe's wall time."""
+    estimator RMSE, falls per environment, the score that ``runner.keep_best`` ranks probes by
+    (training/best_checkpoint.py) and the probe's wall time."""
     from training.vector_worker import worker_class
 
     r = config.runner
@@ -58,5 +60,8 @@ def probe_policy_mean(config: TrainConfig, networks, snapshot: dict, iteration: 
     measured.update(estimator_errors(actor, critic, variant))
     out = {"policy_mean/" + key.split("/", 1)[1]: value for key, value in measured.items()}
     out["policy_mean/falls_per_env"] = sum(e["terminated"] for e in result.episodes) / r.mean_probe_envs
+    score = probe_score(out)
+    if score is not None:
+        out["policy_mean/score"] = score
     out["policy_mean/seconds"] = time.perf_counter() - start
     return out

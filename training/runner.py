@@ -25,7 +25,8 @@ Run directory::
 
 Both checkpoint files are written atomically (model first, state second; resume
 uses the newest iteration whose two files both exist), the newest
-``keep_checkpoints`` pairs are kept.
+``keep_checkpoints`` pairs are kept, and with ``keep_best`` the pair of the best policy-mean probe too
+(RUN_DIR/checkpoints/best.json; training/best_checkpoint.py).
 """
 
 import json
@@ -40,6 +41,7 @@ from diagrams.commands.output import to_plain
 from systems.checkpoint import atomic_torch_save, checkpoint_variant, load_checkpoint, save_checkpoint
 from systems.networks import NetworkConfig, make_networks
 from systems.reward_terms import REWARD_TERMS
+from training.best_checkpoint import BestProbe
 from training.checkpoint_files import checkpoint_file, checkpoint_iterations, latest_checkpoint
 from training.config import TrainConfig, config_to_dict, load_config, save_config
 from training.controller_policy import ControllerPolicy
@@ -66,6 +68,7 @@ class Runner:
         self._falling_pays = False  # warned (events.jsonl) when staying alive became worth less than a fall
         self.checkpoint_dir = self.run_dir / "checkpoints"
         self.checkpoint_dir.mkdir(parents=True, exist_ok=True)
+        self.best = BestProbe(self.checkpoint_dir)
         self.config = config
         r = config.runner
         self.networks = make_networks(config.env.variant, r.seed,
@@ -255,11 +258,16 @@ class Runner:
                 if every and self.iteration % every == 0:
                     stats.update(probe_policy_mean(self.config, self.networks, self.curriculum_snapshot(),
                                                    self.iteration, stats["curriculum/penalty_scale"]))
+                best = self.config.runner.keep_best and self.best.beats(stats)
+                if best:
+                    self.best.take(self.iteration, stats)
                 self._write_metrics(stats)
                 self._warn_if_falling_pays(stats)
                 if (self.iteration % self.config.runner.checkpoint_every == 0 or self.iteration == target
-                        or self.stop_requested):
+                        or self.stop_requested or best):
                     self.save()
+                if best:
+                    self.best.record(stats)
                 if progress is not None:
                     progress.set_postfix(reward=f"{stats['reward/total_per_step']:.3f}",
                                          sps=f"{stats['perf/samples_per_s']:.0f}", refresh=False)
@@ -302,7 +310,7 @@ class Runner:
 
     def _prune(self) -> None:
         keep = self.config.runner.keep_checkpoints
-        for i in checkpoint_iterations(self.checkpoint_dir, "state")[:-keep]:
+        for i in set(checkpoint_iterations(self.checkpoint_dir, "state")[:-keep]) - {self.best.iteration}:
             for prefix in ("model", "state"):
                 checkpoint_file(self.checkpoint_dir, i, prefix).unlink(missing_ok=True)
 
@@ -325,6 +333,7 @@ class Runner:
         self.curriculum_updates = int(state["curriculum_updates"])
         self.iteration = int(state["iteration"])
         self._truncate_metrics()
+        self.best.restore(self.iteration)
         self.log(f"resumed {self.run_dir} at iteration {self.iteration}")
         # config.yaml keeps the run's start; what a resume may change (how it executes) goes on record here.
         r = self.config.runner

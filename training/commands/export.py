@@ -7,6 +7,7 @@ load by default.
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
 from diagrams.commands.output import add_json_flag, emit
@@ -16,7 +17,9 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("export", help="ship a training run's checkpoint as checkpoints/<variant>/",
                               description=__doc__.splitlines()[0])
     p.add_argument("run_dir", type=Path, help="training run directory (config.yaml, metrics.jsonl, checkpoints/)")
-    p.add_argument("--iteration", type=int, default=None, help="which checkpoint (default: the newest)")
+    p.add_argument("--iteration", type=_iteration, default=None,
+                   help="which checkpoint: an iteration, or 'best' for the best policy-mean probe's "
+                        "(checkpoints/best.json, runner.keep_best); default: the newest")
     p.add_argument("--to", type=Path, default=None,
                    help="destination directory (default: the repository's checkpoints/<variant>/)")
     p.add_argument("--evaluate", action="store_true",
@@ -36,6 +39,15 @@ def register(subparsers) -> None:
                         "(e.g. 'partial: trained on 40 %% of the command ranges'); it survives --evaluate")
     add_json_flag(p)
     p.set_defaults(func=run)
+
+
+def _iteration(text: str) -> int | str:
+    if text == "best":
+        return text
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer or 'best', got {text!r}") from None
 
 
 def run(args) -> int:
