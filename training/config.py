@@ -137,7 +137,7 @@ class RunnerConfig:
     keep_best: bool = True
     """With mean_probe_every: also checkpoint the iteration of the best-scoring probe and keep it from
     pruning (checkpoints/best.json; training/best_checkpoint.py), so a peak of the policy mean survives
-    the iterations after it. Observes only, so a resumed run may change it."""
+    the iterations after it. A run resumed from a config.yaml written before this option has it on."""
     mean_probe_envs: int = 48
     """Environments of a policy-mean probe, drawn from the curricula as they stand."""
     mean_probe_seconds: float = 4.0
