@@ -117,10 +117,10 @@ def _fsync_directory(directory: Path) -> None:
 # --- loading ------------------------------------------------------------------------------------
 def _read_payload(path: Path) -> dict:
     """The checkpoint's dict, with its format, version and variant checked."""
+    if not Path(path).is_file():  # a CheckpointError (a ValueError), so the CLI names the file, no traceback
+        raise CheckpointError(f"{path}: no such checkpoint file")
     try:
         payload = torch.load(path, map_location="cpu", weights_only=True)
-    except FileNotFoundError:
-        raise
     except Exception as error:
         raise CheckpointError(f"{path}: not a readable checkpoint ({type(error).__name__}: {error})") from error
     if not isinstance(payload, dict) or payload.get("format") != FORMAT:

@@ -188,6 +188,15 @@ def test_wrong_variant_is_refused_naming_the_differences(tmp_path):
     assert networks.variant_name == "moral_blind"
 
 
+def test_a_missing_checkpoint_is_a_clear_error_not_a_traceback(tmp_path, capsys):
+    with pytest.raises(CheckpointError, match="no_such.pt: no such checkpoint file"):
+        load_checkpoint(tmp_path / "no_such.pt")
+    from diagrams.cli import main
+
+    assert main(["simulate", "--variant", "moral", "--checkpoint", str(tmp_path / "no_such.pt")]) == 2
+    assert "no such checkpoint file" in capsys.readouterr().err
+
+
 def _tamper(path, change):
     payload = torch.load(path, weights_only=True)
     change(payload)
