@@ -19,6 +19,9 @@ def test_simulate_json_from_subprocess():
     assert result["simulated_seconds"] == pytest.approx(1.0)
     assert result["real_time_factor"] > 0 and result["wall_seconds"] > 0
     assert abs(result["final_base_height"] - result["nominal_base_height"]) < 0.05
+    # Standing still: the lowest point is the final height give or take the settling, upright.
+    assert result["nominal_base_height"] / 2 < result["min_base_height"] <= result["final_base_height"] + 1e-9
+    assert 0 <= result["max_tilt_deg"] < 5
 
 
 def test_simulate_html_replay(tmp_path):

@@ -175,6 +175,10 @@ def run(args) -> int:
         "wall_seconds": stats.wall_seconds,
         "real_time_factor": stats.real_time_factor,
         "final_base_height": stats.final_base_height,
+        # Lowest base height above the spawn ground over the run, and the steepest tilt: a gait that dips
+        # (bounds) below the fall line (half the nominal height) shows here even where it comes back up.
+        "min_base_height": stats.min_base_height,
+        "max_tilt_deg": stats.max_tilt_deg,
         "nominal_base_height": stats.nominal_height,
         "fell": stats.fell,
         "falls": int(stats.fell),
