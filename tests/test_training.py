@@ -426,7 +426,7 @@ def test_episodes_say_what_ended_them_early():
     assert termination_cause(ContactSummary(frozenset(), 1, 0)) == "non_foot_ground"
     assert termination_cause(ContactSummary(frozenset(), 1, 2)) == "self_collision"
     assert termination_cause(ContactSummary(frozenset(), 0, 0)) == ""
-    assert set(TERMINATION_CAUSES) == {"self_collision", "non_foot_ground"}
+    assert set(TERMINATION_CAUSES) == {"self_collision", "non_foot_ground", "base_low", "base_tilt"}
 
     a1 = reference_robot("a1")
     overlapping = dataclasses.replace(a1, hip_position=[0.01, a1.hip_position[1], 0.0])
@@ -448,6 +448,42 @@ def test_episodes_say_what_ended_them_early():
     clean = RolloutWorker(WorkerSpec(config_to_dict(config), 0, 1, seed=2)).collect(_request(config, steps=25))
     assert clean.episodes and all(e["termination_cause"] == "" for e in clean.episodes)
     assert np.all(clean.forfeit_s == 0)
+
+
+@pytest.mark.parametrize("vectorized", [True, False])
+def test_posture_termination_ends_episodes_where_the_evaluations_fall(vectorized):
+    """env.terminate_on_posture adds the monitor's fall rule to training: a limp A1 (gains 2 %)
+    sinks, and its episodes end as "base_low" before its thighs reach the ground, in both
+    environment implementations; without the option the same collapse ends at the non-foot contact,
+    a few steps later (the paper's rule)."""
+    from diagrams.monitor import check_posture
+    from training.env import posture_causes
+    from training.vector_worker import worker_class
+
+    assert list(posture_causes([0.10, 0.20, 0.20], [1.0, np.cos(np.radians(31)), 1.0], 0.3)) == \
+        ["base_low", "base_tilt", ""]
+    # The same lines as the monitor's: half the nominal height, 30 degrees.
+    state = np.zeros(37)
+    state[0], state[6] = 1.0, 0.149
+    assert check_posture(state, 0.0, 0.3) and posture_causes(0.149, 1.0, 0.3)[()] == "base_low"
+    a1 = reference_robot("a1")
+    limp = dataclasses.replace(a1, kp=np.asarray(a1.kp) * 0.02)
+    lengths = {}
+    for flag in (False, True):
+        config = _tiny_config()
+        config = dataclasses.replace(config, env=dataclasses.replace(
+            config.env, episode_length_s=2.0, terminate_on_posture=flag, vectorized=vectorized))
+        request = _request(config, steps=40)
+        request.curriculum["robots"]["a1"] = [(0, limp)]
+        spec = WorkerSpec(config_to_dict(config), 0, 1, seed=2)
+        episodes = worker_class(spec)(spec).collect(request).episodes
+        assert episodes and all(e["terminated"] for e in episodes)
+        causes = {e["termination_cause"] for e in episodes}
+        assert causes == ({"base_low"} if flag else {"non_foot_ground"}), causes
+        lengths[flag] = episodes[0]["length"]
+    assert lengths[True] < lengths[False]
+    with pytest.raises(ValueError, match="env.terminate_on_posture"):
+        dataclasses.replace(_tiny_config().env, terminate_on_posture="yes")
 
 
 def test_alive_return_and_the_falling_pays_event(tmp_path):

@@ -26,6 +26,7 @@ from pydrake.systems.analysis import Simulator
 
 from diagrams.controller import set_controller_weights
 from diagrams.training_loop import make_training_loop
+from models.kinematics import nominal_standing_height
 from systems.contacts import ContactSummary, summarize_contacts
 from systems.proprioception import quaternion_to_rotation
 from systems.reward_terms import REWARD_TERMS
@@ -57,8 +58,25 @@ class StepOutcome:
     termination_cause: str = ""  # on early termination: TERMINATION_CAUSES[...], else ""
 
 
-TERMINATION_CAUSES = ("self_collision", "non_foot_ground")
-"""Why an episode terminated early, as logged per episode (``episode/terminated_by/<cause>``)."""
+TERMINATION_CAUSES = ("self_collision", "non_foot_ground", "base_low", "base_tilt")
+"""Why an episode terminated early, as logged per episode (``episode/terminated_by/<cause>``). The
+last two end episodes only with ``env.terminate_on_posture`` (posture_causes)."""
+
+MAX_TILT_DEG = 30.0
+"""The evaluations' tilt limit (diagrams/monitor.check_posture), which posture termination shares."""
+
+
+def posture_causes(base_height, cos_tilt, nominal_height) -> np.ndarray:
+    """The posture-termination cause of each robot ("base_low", "base_tilt" or ""), by the
+    evaluations' fall rule (diagrams/monitor.check_posture): the base below half its nominal standing
+    height or tilted over 30 degrees. `base_height` is the base above the terrain under it (the
+    reward's), which on flat ground is the monitor's height above the spawn ground; `cos_tilt` is the
+    cosine of the angle between the base and world z axes."""
+    base_height, cos_tilt, nominal_height = np.broadcast_arrays(
+        *(np.asarray(a, float) for a in (base_height, cos_tilt, nominal_height)))
+    low = base_height < 0.5 * nominal_height
+    tilted = cos_tilt < np.cos(np.radians(MAX_TILT_DEG))
+    return np.where(low, "base_low", np.where(tilted, "base_tilt", ""))
 
 
 def termination_cause(summary: ContactSummary) -> str:
@@ -102,6 +120,7 @@ class EnvSlot:
         self._ports = {name: d.GetOutputPort(name) for name in (
             "critic_observation", "observation_history", "actor_observation", "action", "reward_terms",
             "termination", "robot_state", "velocity_command")}
+        self._nominal_height = nominal_standing_height(world.morphology)
         self.seconds_since_build = 0.0
         self.builds += 1
 
@@ -152,6 +171,10 @@ class EnvSlot:
         R_WB = quaternion_to_rotation(x[0:4])
         terminated = bool(self._ports["termination"].Eval(context)[0] > 0.5)
         cause = self._termination_cause(context) if terminated else ""
+        if not terminated and self.config.terminate_on_posture:
+            cause = str(posture_causes(x[6] - float(self.world.terrain.height(x[4:6].reshape(1, 2))[0]),
+                                       R_WB[2, 2], self._nominal_height)[()])
+            terminated = bool(cause)
         return StepOutcome(
             actor_observation=actor_observation, action=action,
             reward_terms=self._ports["reward_terms"].Eval(context).copy(),

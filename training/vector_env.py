@@ -60,6 +60,7 @@ from systems.reward_terms import REWARD_TERMS, RewardInputs, compute_rewards
 from systems.variants import ACTION_SCALE, ACTION_SIZE, HISTORY_LENGTH, PROPRIO_OBS_SIZE
 from systems.variants import variant as lookup_variant
 from systems.velocity_command_source import draw_command
+from training.env import posture_causes
 from training.vector_heightmap import VectorHeightmapSensor
 from training.vector_plant import RobotGroupPlant
 
@@ -365,9 +366,13 @@ class VectorEnv:
         feet, non_foot, self_pairs = self._contacts()
         R_shank, p_shank, w_shank, v_shank = self._shank_kinematics(velocities=True)
         obs = self._observe(x, feet, R_shank, p_shank)
-        terms = self._reward_terms(obs, w_shank, v_shank)
+        terms, base_height = self._reward_terms(obs, w_shank, v_shank)
         terminated = (non_foot > 0) | (self_pairs > 0)
         causes = ["self_collision" if s else "non_foot_ground" if n else "" for s, n in zip(self_pairs, non_foot)]
+        if self.config.terminate_on_posture:  # the evaluations' fall rule too (EnvConfig says why)
+            posture = posture_causes(base_height, obs["R"][:, 2, 2], self._nominal_height)
+            causes = [c or str(p) for c, p in zip(causes, posture)]
+            terminated |= posture != ""
         self._obs = obs
         return VectorStep(
             actor_observation=actor_obs, action=action, reward_terms=terms, terminated=terminated,
@@ -375,8 +380,9 @@ class VectorEnv:
             command=self._command.copy(), base_lin_vel=obs["v_B"], base_yaw_rate=obs["w_B"][:, 2],
             termination_cause=causes)
 
-    def _reward_terms(self, obs: dict, w_shank, v_shank) -> np.ndarray:
-        """RewardSystem.CalcRewardTerms for all K (weighted, dt-scaled; REWARD_TERMS order)."""
+    def _reward_terms(self, obs: dict, w_shank, v_shank) -> tuple[np.ndarray, np.ndarray]:
+        """RewardSystem.CalcRewardTerms for all K (weighted, dt-scaled; REWARD_TERMS order), and the
+        base heights above the terrain under them that the terms were computed from."""
         x, R, contact = obs["x"], obs["R"], obs["contact"]
         q, qd = x[:, 7:19], x[:, 25:37]
         swing = swing_bookkeeping(contact, self._contact_prev > 0.5, self._swing, self.dt,
@@ -392,4 +398,4 @@ class VectorEnv:
             foot_contact=contact, foot_velocity_xy=foot_v, swing_time=swing["swing_time"],
             last_swing_duration=swing["last_swing_duration"], first_contact=swing["first_contact"], dt=self.dt)
         terms = compute_rewards(inputs, self.weights)
-        return np.stack([terms[name] for name in REWARD_TERMS], axis=1)
+        return np.stack([terms[name] for name in REWARD_TERMS], axis=1), base_height
