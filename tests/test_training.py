@@ -466,6 +466,7 @@ def test_posture_termination_ends_episodes_where_the_evaluations_fall(vectorized
     state = np.zeros(37)
     state[0], state[6] = 1.0, 0.149
     assert check_posture(state, 0.0, 0.3) and posture_causes(0.149, 1.0, 0.3)[()] == "base_low"
+    assert posture_causes(0.16, 1.0, 0.3)[()] == "" and posture_causes(0.16, 1.0, 0.3, min_height=0.55)[()] == "base_low"
     a1 = reference_robot("a1")
     limp = dataclasses.replace(a1, kp=np.asarray(a1.kp) * 0.02)
     lengths = {}
@@ -484,6 +485,8 @@ def test_posture_termination_ends_episodes_where_the_evaluations_fall(vectorized
     assert lengths[True] < lengths[False]
     with pytest.raises(ValueError, match="env.terminate_on_posture"):
         dataclasses.replace(_tiny_config().env, terminate_on_posture="yes")
+    with pytest.raises(ValueError, match=r"env.posture_min_height: must be in \(0, 1\)"):
+        dataclasses.replace(_tiny_config().env, posture_min_height=1.2)
 
 
 def test_alive_return_and_the_falling_pays_event(tmp_path):

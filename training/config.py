@@ -61,11 +61,15 @@ class EnvConfig:
     robots_per_plant: int = 2
     """Robots sharing one plant when vectorized (>= 1; training/vector_plant.py says why not all)."""
     terminate_on_posture: bool = False
-    """Also end an episode as a fall (with the termination penalty) when the base drops below half its
-    nominal standing height above the terrain under it or tilts over 30 degrees: the fall rule of the
-    evaluations and ``ppal simulate`` (diagrams/monitor.py). False is the paper's rule, which ends
+    """Also end an episode as a fall (with the termination penalty) when the base drops below half (or
+    ``posture_min_height``) of its nominal standing height above the terrain under it or tilts over 30
+    degrees: the fall rule of the evaluations and ``ppal simulate`` (diagrams/monitor.py). False is the paper's rule, which ends
     episodes on non-foot ground contact and self-collision only, so a gait that dips below half height
     and recovers is never a fall in training (MorAL's bound, docs/training.md)."""
+    posture_min_height: float = 0.5
+    """With ``terminate_on_posture``: the base height, as a fraction of the nominal standing height,
+    below which an episode ends, in (0, 1). 0.5 is the evaluations' line; a higher one trains a margin
+    above it (the evaluations do not move)."""
 
     def __post_init__(self):
         if self.variant not in VARIANTS:
@@ -90,6 +94,8 @@ class EnvConfig:
                              f"got {self.simulation.contact_model!r}; set env.vectorized: false for it")
         if type(self.terminate_on_posture) is not bool:  # yaml_load_typed passes bools only; Python callers may not
             raise ValueError(f"env.terminate_on_posture: must be true or false, got {self.terminate_on_posture!r}")
+        if not (isinstance(self.posture_min_height, (int, float)) and 0 < self.posture_min_height < 1):
+            raise ValueError(f"env.posture_min_height: must be in (0, 1), got {self.posture_min_height!r}")
         if not (isinstance(self.robots_per_plant, int) and self.robots_per_plant >= 1):
             raise ValueError(f"env.robots_per_plant: must be an integer >= 1, got {self.robots_per_plant!r}")
 

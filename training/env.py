@@ -66,15 +66,15 @@ MAX_TILT_DEG = 30.0
 """The evaluations' tilt limit (diagrams/monitor.check_posture), which posture termination shares."""
 
 
-def posture_causes(base_height, cos_tilt, nominal_height) -> np.ndarray:
+def posture_causes(base_height, cos_tilt, nominal_height, min_height: float = 0.5) -> np.ndarray:
     """The posture-termination cause of each robot ("base_low", "base_tilt" or ""), by the
-    evaluations' fall rule (diagrams/monitor.check_posture): the base below half its nominal standing
-    height or tilted over 30 degrees. `base_height` is the base above the terrain under it (the
+    evaluations' fall rule (diagrams/monitor.check_posture): the base below `min_height` (the
+    evaluations: half) of its nominal standing height or tilted over 30 degrees. `base_height` is the base above the terrain under it (the
     reward's), which on flat ground is the monitor's height above the spawn ground; `cos_tilt` is the
     cosine of the angle between the base and world z axes."""
     base_height, cos_tilt, nominal_height = np.broadcast_arrays(
         *(np.asarray(a, float) for a in (base_height, cos_tilt, nominal_height)))
-    low = base_height < 0.5 * nominal_height
+    low = base_height < min_height * nominal_height
     tilted = cos_tilt < np.cos(np.radians(MAX_TILT_DEG))
     return np.where(low, "base_low", np.where(tilted, "base_tilt", ""))
 
@@ -173,7 +173,7 @@ class EnvSlot:
         cause = self._termination_cause(context) if terminated else ""
         if not terminated and self.config.terminate_on_posture:
             cause = str(posture_causes(x[6] - float(self.world.terrain.height(x[4:6].reshape(1, 2))[0]),
-                                       R_WB[2, 2], self._nominal_height)[()])
+                                       R_WB[2, 2], self._nominal_height, self.config.posture_min_height)[()])
             terminated = bool(cause)
         return StepOutcome(
             actor_observation=actor_observation, action=action,

@@ -370,7 +370,8 @@ class VectorEnv:
         terminated = (non_foot > 0) | (self_pairs > 0)
         causes = ["self_collision" if s else "non_foot_ground" if n else "" for s, n in zip(self_pairs, non_foot)]
         if self.config.terminate_on_posture:  # the evaluations' fall rule too (EnvConfig says why)
-            posture = posture_causes(base_height, obs["R"][:, 2, 2], self._nominal_height)
+            posture = posture_causes(base_height, obs["R"][:, 2, 2], self._nominal_height,
+                                     self.config.posture_min_height)
             causes = [c or str(p) for c, p in zip(causes, posture)]
             terminated |= posture != ""
         self._obs = obs
