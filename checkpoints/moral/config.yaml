@@ -1,4 +1,4 @@
-name: moral_flat_7
+name: moral_flat_10
 env:
   variant: moral
   robots: [a1]
@@ -24,6 +24,8 @@ env:
   admission: true
   vectorized: true
   robots_per_plant: 2
+  terminate_on_posture: true
+  posture_min_height: 0.55
 ppo:
   gamma: 0.997
   lam: 0.95
@@ -52,11 +54,11 @@ runner:
   seed: 0
   checkpoint_every: 5
   keep_checkpoints: 3
-  action_std: 0.1
+  action_std: 0.05
   learn_action_std: false
   worker_timeout_s: 900.0
   max_worker_restarts: 20
-  init_checkpoint: checkpoints/in_progress/moral_flat_6/checkpoints/model_000080.pt
+  init_checkpoint: checkpoints/in_progress/moral_flat_9/checkpoints/model_000120.pt
   init_widen_actor: false
   tensorboard: true
   progress: false
@@ -124,5 +126,5 @@ terrain_curriculum:
     high: 0.7
     low: 0.55
 penalty_curriculum:
-  initial_penalty_scale: 0.25
-  exponent: 0.99
+  initial_penalty_scale: 0.54
+  exponent: 1.0
