@@ -370,8 +370,7 @@ class VectorEnv:
         terminated = (non_foot > 0) | (self_pairs > 0)
         causes = ["self_collision" if s else "non_foot_ground" if n else "" for s, n in zip(self_pairs, non_foot)]
         if self.config.terminate_on_posture:  # the evaluations' fall rule too (EnvConfig says why)
-            posture = posture_causes(base_height, obs["R"][:, 2, 2], self._nominal_height,
-                                     self.config.posture_min_height)
+            posture = posture_causes(base_height, obs["R"][:, 2, 2], self._nominal_height, self.config.posture_min_height)
             causes = [c or str(p) for c, p in zip(causes, posture)]
             terminated |= posture != ""
         self._obs = obs
@@ -382,8 +381,7 @@ class VectorEnv:
             termination_cause=causes)
 
     def _reward_terms(self, obs: dict, w_shank, v_shank) -> tuple[np.ndarray, np.ndarray]:
-        """RewardSystem.CalcRewardTerms for all K (weighted, dt-scaled; REWARD_TERMS order), and the
-        base heights above the terrain under them that the terms were computed from."""
+        """RewardSystem.CalcRewardTerms for all K (weighted, dt-scaled; REWARD_TERMS order), base heights."""
         x, R, contact = obs["x"], obs["R"], obs["contact"]
         q, qd = x[:, 7:19], x[:, 25:37]
         swing = swing_bookkeeping(contact, self._contact_prev > 0.5, self._swing, self.dt,
