@@ -39,11 +39,18 @@ def tilt_deg(quat_wxyz: np.ndarray) -> float:
     return float(np.degrees(np.arccos(np.clip(1.0 - 2.0 * (x * x + y * y), -1.0, 1.0))))
 
 
-def check_posture(state: np.ndarray, ground: float, nominal: float, max_tilt: float = 30.0) -> str:
+FALL_HEIGHT_FRACTION = 0.5
+"""A base below this fraction of its nominal standing height has fallen (training's
+``env.terminate_on_posture`` shares the line by default)."""
+MAX_TILT_DEG = 30.0
+"""A base tilted further than this, degrees, has fallen."""
+
+
+def check_posture(state: np.ndarray, ground: float, nominal: float, max_tilt: float = MAX_TILT_DEG) -> str:
     """The first posture failure of a robot state (37), or ""."""
     if not np.all(np.isfinite(state)):
         return "non-finite state"
-    if state[6] - ground < 0.5 * nominal:
+    if state[6] - ground < FALL_HEIGHT_FRACTION * nominal:
         return "base dropped below half its nominal height"
     if tilt_deg(state[:4]) > max_tilt:
         return f"base tilted over {max_tilt:g} degrees"

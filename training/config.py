@@ -63,9 +63,9 @@ class EnvConfig:
     terminate_on_posture: bool = False
     """Also end an episode as a fall (with the termination penalty) when the base drops below half (or
     ``posture_min_height``) of its nominal standing height above the terrain under it or tilts over 30
-    degrees: the fall rule of the evaluations and ``ppal simulate`` (diagrams/monitor.py). False is the paper's rule, which ends
-    episodes on non-foot ground contact and self-collision only, so a gait that dips below half height
-    and recovers is never a fall in training (MorAL's bound, docs/training.md)."""
+    degrees: the fall rule of the evaluations and ``ppal simulate`` (diagrams/monitor.py). False is the
+    paper's rule, which ends episodes on non-foot ground contact and self-collision only, so a gait that
+    dips below half height and recovers is never a fall in training (MorAL's bound, docs/training.md)."""
     posture_min_height: float = 0.5
     """With ``terminate_on_posture``: the base height, as a fraction of the nominal standing height,
     below which an episode ends, in (0, 1). 0.5 is the evaluations' line; a higher one trains a margin

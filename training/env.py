@@ -25,6 +25,7 @@ import numpy as np
 from pydrake.systems.analysis import Simulator
 
 from diagrams.controller import set_controller_weights
+from diagrams.monitor import FALL_HEIGHT_FRACTION, MAX_TILT_DEG
 from diagrams.training_loop import make_training_loop
 from models.kinematics import nominal_standing_height
 from systems.contacts import ContactSummary, summarize_contacts
@@ -62,16 +63,12 @@ TERMINATION_CAUSES = ("self_collision", "non_foot_ground", "base_low", "base_til
 """Why an episode terminated early, as logged per episode (``episode/terminated_by/<cause>``). The
 last two end episodes only with ``env.terminate_on_posture`` (posture_causes)."""
 
-MAX_TILT_DEG = 30.0
-"""The evaluations' tilt limit (diagrams/monitor.check_posture), which posture termination shares."""
-
-
-def posture_causes(base_height, cos_tilt, nominal_height, min_height: float = 0.5) -> np.ndarray:
+def posture_causes(base_height, cos_tilt, nominal_height, min_height: float = FALL_HEIGHT_FRACTION) -> np.ndarray:
     """The posture-termination cause of each robot ("base_low", "base_tilt" or ""), by the
     evaluations' fall rule (diagrams/monitor.check_posture): the base below `min_height` (the
-    evaluations: half) of its nominal standing height or tilted over 30 degrees. `base_height` is the base above the terrain under it (the
-    reward's), which on flat ground is the monitor's height above the spawn ground; `cos_tilt` is the
-    cosine of the angle between the base and world z axes."""
+    evaluations: half) of its nominal standing height or tilted over MAX_TILT_DEG. `base_height` is
+    the base above the terrain under it (the reward's), which on flat ground is the monitor's height
+    above the spawn ground; `cos_tilt` is the cosine of the angle between the base and world z axes."""
     base_height, cos_tilt, nominal_height = np.broadcast_arrays(
         *(np.asarray(a, float) for a in (base_height, cos_tilt, nominal_height)))
     low = base_height < min_height * nominal_height
