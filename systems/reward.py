@@ -36,7 +36,7 @@ def swing_bookkeeping(in_contact: np.ndarray, was_in_contact: np.ndarray, swing_
 
 
 class RewardSystem(LeafSystem):
-    """The 13 reward terms of the step that has just ended, and whether the episode must end.
+    """The reward terms (the paper's 13 and foot_clearance) of the step that has just ended, and whether the episode must end.
 
     Timing: the periodic update at tick t (offset 0, ``control_period``) stores
     what the terms need from the past — q-dot_t, q_des_{t-1}, q_des_{t-2},
@@ -76,7 +76,7 @@ class RewardSystem(LeafSystem):
     - ``joint_torques`` (12): torques applied over the step that just ended.
     - ``body_poses`` / ``body_spatial_velocities``: the plant's, for foot positions and slip.
     - ``contact_results``: the plant's ContactResults.
-    - ``reward_terms`` (13): weighted (and dt-scaled) terms in ``REWARD_TERMS`` order.
+    - ``reward_terms`` (14): weighted (and dt-scaled) terms in ``REWARD_TERMS`` order.
     - ``termination`` (1): 1.0 on self-collision or non-foot ground contact.
     - ``foot_contact`` (4): 1.0 for each foot (LEG_NAMES order) touching the ground.
     """
@@ -93,6 +93,7 @@ class RewardSystem(LeafSystem):
         self._nominal_q = np.asarray(morphology.nominal_q, float)
         self._nominal_height = float(nominal_standing_height(morphology))
         self._foot_centers = np.array([morphology.foot_sphere_center(leg) for leg in LEG_NAMES])
+        self._foot_radius = float(morphology.foot_radius)
 
         self._state_port = self.DeclareVectorInputPort("robot_state", ROBOT_STATE_SIZE)
         self._command_port = self.DeclareVectorInputPort("velocity_command", 3)
@@ -158,12 +159,14 @@ class RewardSystem(LeafSystem):
                                   self._weights.air_time_min_swing)
         poses = self._poses_port.Eval(context)
         velocities = self._velocities_port.Eval(context)
-        w, v, r = np.empty((NUM_FEET, 3)), np.empty((NUM_FEET, 3)), np.empty((NUM_FEET, 3))
+        w, v, r, p = (np.empty((NUM_FEET, 3)) for _ in range(4))
         for i, b in enumerate(self._indices.shank_body_indices):
             V = velocities[int(b)]
             w[i], v[i] = V.rotational(), V.translational()
             r[i] = poses[int(b)].rotation().multiply(self._foot_centers[i])
+            p[i] = poses[int(b)].translation() + r[i]  # foot sphere centre, world
         foot_v = (v + np.cross(w, r))[:, :2]  # velocity of each foot sphere centre, world xy
+        foot_h = p[:, 2] - self._terrain.height(p[:, :2]) - self._foot_radius
         base_xy = x[4:6].reshape(1, 2)
         one = lambda a: np.asarray(a, float)[None]
         return RewardInputs.trusted(
@@ -179,7 +182,7 @@ class RewardSystem(LeafSystem):
             q_des_prev2=one(past["q_des_prev2"]),
             foot_contact=one(in_contact), foot_velocity_xy=one(foot_v),
             swing_time=one(swing["swing_time"]), last_swing_duration=one(swing["last_swing_duration"]),
-            first_contact=one(swing["first_contact"]), dt=self._dt)
+            first_contact=one(swing["first_contact"]), foot_height=one(foot_h), dt=self._dt)
 
     # --- callbacks ----------------------------------------------------------------------------
     def CalcRewardTerms(self, context, output: BasicVector) -> None:

@@ -1,4 +1,5 @@
-"""The paper's 13 reward terms (its "Reward term definitions" table), batched over N environments.
+"""The paper's 13 reward terms (its "Reward term definitions" table), batched over N environments,
+and one term of ours, ``foot_clearance``, off by default.
 
 Each term is a *kernel* (a named function ``r_<term>(inputs)`` returning the
 unweighted (N,) value) times a weight from :class:`RewardWeights`. The
@@ -35,13 +36,22 @@ Conventions (all documented choices):
   penalised). Losses of contact shorter than ``air_time_min_swing`` (0.025 s)
   are not swings (the RewardSystem filters them; see that field).
 - **Only positive rewards** (``RewardWeights.only_positive_rewards``, default
-  True, legged_gym's option of the same name): the per-step sum of the 13
+  True, legged_gym's option of the same name): the per-step sum of the
   terms is clipped at zero before the termination penalty is added. With the
   paper's weights a young policy's per-step penalties (slip, base motion, air
   time, ...) outweigh its tracking rewards, so every step alive costs
   about -0.002 and the -0.2 penalty is repaid after ~100 steps: dying early
   would pay. Clipped, staying alive is never worse than falling. The logged
   per-term rewards are unclipped.
+- **Foot clearance** (ours; weight 0 = the paper's reward): the paper puts its
+  controllers' failures on stairs and large steps down to "the absence of an
+  explicit foot-clearance term" (its hardware results). The kernel
+  ``sum_i (1 - c_i) max(h_t - h_i, 0)^2 ||v_f,xy,i||`` charges each swing foot
+  that moves sideways while lower than ``h_t``: h_i is the bottom of the foot
+  sphere above the terrain under its centre, h_t = ``foot_clearance_height``
+  x the robot's nominal standing height (so the target scales with the
+  morphology). One-sided: a higher swing is never charged; a foot lifted
+  straight up or put down is not charged either (its horizontal speed is 0).
 """
 
 
@@ -60,8 +70,13 @@ AIR_TIME_TARGET = 0.5
 REWARD_TERMS = (
     "lin_vel", "ang_vel", "orientation", "height", "undesired_motion", "joint_position", "joint_velocity",
     "joint_acceleration", "joint_torque", "action_smoothness", "action_smoothness_2", "foot_slip", "air_time",
+    "foot_clearance",
 )
-"""The 13 terms in the order of the paper's reward table (also RewardWeights' field names)."""
+"""The paper's 13 terms in the order of its reward table, then ours (foot_clearance, weight 0 by
+default); also RewardWeights' field names."""
+
+FOOT_CLEARANCE_HEIGHT = 0.25
+"""Default swing-foot clearance target as a fraction of the nominal standing height (A1 0.3 m -> 7.5 cm)."""
 
 
 @dataclass(kw_only=True)
@@ -96,13 +111,19 @@ class RewardWeights:
     """Air time, kernel {zero command: -sum_i T_swing,i; else sum_i first_contact_i (T_swing,i - 0.5)}.
     The paper prints -6; with its own bracket that sign rewards lifting feet while standing, so the
     sign is flipped to keep the intent (module docstring)."""
+    foot_clearance: float = 0.0
+    """Swing-foot clearance (ours, not the paper's; 0 = off), kernel sum_i (1 - c_i) max(h_t - h_i, 0)^2
+    ||v_f,xy,i||, h_i the foot's bottom above the terrain under it, h_t = foot_clearance_height x the
+    nominal standing height (module docstring). A penalty: use a negative weight."""
+    foot_clearance_height: float = FOOT_CLEARANCE_HEIGHT
+    """Clearance target h_t of the foot_clearance term, a fraction of the nominal standing height, in (0, 1)."""
     termination: float = -0.2
     """One-off penalty on the step that ends an episode early (self-collision or non-foot ground
     contact); never scaled by dt."""
     scale_by_dt: bool = True
     """Multiply every per-step term by the control period dt (legged_gym / rsl_rl convention)."""
     only_positive_rewards: bool = True
-    """Clip the per-step sum of the 13 terms at 0 before adding the termination penalty (legged_gym);
+    """Clip the per-step sum of the terms at 0 before adding the termination penalty (legged_gym);
     see the module docstring for why."""
     air_time_min_swing: float = 0.025
     """Shortest loss of foot contact that counts as a swing for the air-time term, s, in [0, 1).
@@ -117,6 +138,11 @@ class RewardWeights:
             if f.name == "air_time_min_swing":
                 if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0 <= v < 1):
                     raise ValueError(f"air_time_min_swing: must be a number of seconds in [0, 1), got {v!r}")
+                continue
+            if f.name == "foot_clearance_height":
+                if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0 < v < 1):
+                    raise ValueError(f"foot_clearance_height: must be a fraction of the nominal height in (0, 1), "
+                                     f"got {v!r}")
                 continue
             if f.name in ("scale_by_dt", "only_positive_rewards"):
                 if not isinstance(v, (bool, np.bool_)):
@@ -134,7 +160,7 @@ _SHAPES = {
     "q": (12,), "q_nominal": (12,), "qd": (12,), "qd_prev": (12,), "tau": (12,),
     "q_des": (12,), "q_des_prev": (12,), "q_des_prev2": (12,),
     "foot_contact": (4,), "foot_velocity_xy": (4, 2), "swing_time": (4,), "last_swing_duration": (4,),
-    "first_contact": (4,),
+    "first_contact": (4,), "foot_height": (4,),
 }
 _BOOL_FIELDS = ("foot_contact", "first_contact")
 
@@ -181,6 +207,8 @@ class RewardInputs:
     """(N, 4) duration of the swing that ended at this step's touchdown, s (read where first_contact)."""
     first_contact: np.ndarray
     """(N, 4) bool, touchdown on this step."""
+    foot_height: np.ndarray
+    """(N, 4) bottom of each foot sphere above the terrain under its centre, m (foot_clearance)."""
     dt: float
     """Control period, s (> 0)."""
 
@@ -188,7 +216,7 @@ class RewardInputs:
     def trusted(cls, **fields) -> "RewardInputs":
         """Build without the shape and finiteness checks, for a caller that always passes correctly
         shaped float/bool arrays (the RewardSystem, every control step: the checks cost more than
-        the 13 terms). Anything else should use the checked constructor."""
+        the terms). Anything else should use the checked constructor."""
         inputs = cls.__new__(cls)
         inputs.__dict__.update(fields)
         return inputs
@@ -289,12 +317,19 @@ def r_air_time(s: RewardInputs) -> np.ndarray:
     return np.where(zero, standing, moving)
 
 
+def r_foot_clearance(s: RewardInputs, height_fraction: float = FOOT_CLEARANCE_HEIGHT) -> np.ndarray:
+    shortfall = np.maximum(height_fraction * s.nominal_height[:, None] - s.foot_height, 0.0)
+    swinging = ~np.asarray(s.foot_contact, bool)
+    return np.sum(swinging * np.square(shortfall) * np.linalg.norm(s.foot_velocity_xy, axis=-1), axis=-1)
+
+
 KERNELS = {
     "lin_vel": r_lin_vel, "ang_vel": r_ang_vel, "orientation": r_orientation, "height": r_height,
     "undesired_motion": r_undesired_motion, "joint_position": r_joint_position,
     "joint_velocity": r_joint_velocity, "joint_acceleration": r_joint_acceleration,
     "joint_torque": r_joint_torque, "action_smoothness": r_action_smoothness,
     "action_smoothness_2": r_action_smoothness_2, "foot_slip": r_foot_slip, "air_time": r_air_time,
+    "foot_clearance": r_foot_clearance,
 }
 assert tuple(KERNELS) == REWARD_TERMS
 
@@ -303,7 +338,10 @@ def compute_rewards(inputs: RewardInputs, weights: RewardWeights | None = None) 
     """Every term, weighted (and times dt when weights.scale_by_dt), as (N,) arrays keyed by REWARD_TERMS."""
     w = RewardWeights() if weights is None else weights
     scale = inputs.dt if w.scale_by_dt else 1.0
-    return {name: getattr(w, name) * scale * kernel(inputs) for name, kernel in KERNELS.items()}
+    out = {name: getattr(w, name) * scale * kernel(inputs) for name, kernel in KERNELS.items()
+           if name != "foot_clearance"}
+    out["foot_clearance"] = w.foot_clearance * scale * r_foot_clearance(inputs, w.foot_clearance_height)
+    return out
 
 
 TRACKING_TERMS = ("lin_vel", "ang_vel")

@@ -47,6 +47,7 @@ def _state(**over) -> RewardInputs:
         swing_time=[[0.0, 0.0, 0.3, 0.2], [0.0, 0.25, 0.0, 0.1]],
         last_swing_duration=[[0.7, 0.9, 0.0, 0.0], [0.9, 0.0, 0.0, 0.0]],
         first_contact=[[True, False, False, False], [True, False, False, False]],
+        foot_height=[[0.0, 0.0, 0.04, 0.15], [0.0, 0.07, 0.0, 0.10]],
         dt=DT,
     )
     fields.update(over)
@@ -78,6 +79,10 @@ EXPECTED_KERNELS = {
     # env 0 moving: LF touches down after 0.7 s -> 0.7 - 0.5 (RF's 0.9 is no touchdown);
     # env 1 zero command: -(0.25 + 0.1), its touchdown is ignored
     "air_time": [0.2, -0.35],
+    # Target 0.25 x 0.40 = 0.10 m. Env 0: swing feet 2 (0.04 m, 0.06 short, at sqrt(2) m/s) and 3
+    # (0.15 m, clear); stance feet are never charged (foot 0 slides at 0.5 m/s on the ground).
+    # Env 1: swing feet 1 (0.07 m, 0.03 short, 5 m/s) and 3 (exactly at the target).
+    "foot_clearance": [0.0036 * np.sqrt(2.0), 0.0009 * 5.0],
 }
 
 
@@ -85,7 +90,9 @@ def test_terms_are_the_papers_in_table_order():
     assert REWARD_TERMS == tuple(EXPECTED_KERNELS)
     w = RewardWeights()
     assert [getattr(w, t) for t in REWARD_TERMS] == [
-        3.0, 1.5, -5.0, -20.0, -0.5, -0.2, -3e-4, -1e-7, -3.5e-5, -0.12, -0.05, -0.25, 6.0]
+        3.0, 1.5, -5.0, -20.0, -0.5, -0.2, -3e-4, -1e-7, -3.5e-5, -0.12, -0.05, -0.25, 6.0, 0.0]
+    # The last is ours, off by default: the paper's reward has 13 terms.
+    assert REWARD_TERMS[13:] == ("foot_clearance",)
     assert w.termination == -0.2 and w.scale_by_dt is True
 
 
@@ -186,11 +193,12 @@ def test_weights_round_trip_through_drake_yaml():
 
 
 def test_only_positive_rewards_clips_the_per_step_sum_not_the_penalty():
-    terms = {t: np.array([-0.01, 0.002]) for t in REWARD_TERMS}  # sums: -0.13 and +0.026
+    n = len(REWARD_TERMS)
+    terms = {t: np.array([-0.01, 0.002]) for t in REWARD_TERMS}  # sums: n x -0.01 and n x +0.002
     clipped = total_reward(terms, np.array([True, False]))
-    np.testing.assert_allclose(clipped, [0.0 - 0.2, 13 * 0.002], rtol=1e-12)
+    np.testing.assert_allclose(clipped, [0.0 - 0.2, n * 0.002], rtol=1e-12)
     raw = total_reward(terms, np.array([True, False]), RewardWeights(only_positive_rewards=False))
-    np.testing.assert_allclose(raw, [13 * -0.01 - 0.2, 13 * 0.002], rtol=1e-12)
+    np.testing.assert_allclose(raw, [n * -0.01 - 0.2, n * 0.002], rtol=1e-12)
     with pytest.raises(ValueError, match="only_positive_rewards"):
         RewardWeights(only_positive_rewards=1)
 
@@ -224,6 +232,20 @@ def test_contact_flicker_is_not_a_swing():
 def test_air_time_min_swing_is_checked():
     with pytest.raises(ValueError, match=r"air_time_min_swing: must be a number of seconds in \[0, 1\)"):
         RewardWeights(air_time_min_swing=-0.01)
+
+
+def test_foot_clearance_weight_and_target_height():
+    # Target 0.5 x 0.40 = 0.20 m: env 0 feet 2 (0.16 short, sqrt(2) m/s) and 3 (0.05 short, 2 m/s);
+    # env 1 feet 1 (0.13 short, 5 m/s) and 3 (0.10 short, sqrt(2) m/s). Stance feet are still free.
+    w = RewardWeights(foot_clearance=-2.0, foot_clearance_height=0.5)
+    got = compute_rewards(_state(), w)["foot_clearance"]
+    kernel = [0.0256 * np.sqrt(2.0) + 0.0025 * 2.0, 0.0169 * 5.0 + 0.01 * np.sqrt(2.0)]
+    np.testing.assert_allclose(got, -2.0 * DT * np.array(kernel), rtol=1e-12)
+    # Off by default, so the paper's reward is unchanged.
+    assert np.all(compute_rewards(_state())["foot_clearance"] == 0.0)
+    for bad in (0.0, 1.0, -0.1, True):
+        with pytest.raises(ValueError, match=r"foot_clearance_height: must be a fraction of the nominal height in \(0, 1\)"):
+            RewardWeights(foot_clearance_height=bad)
 
 
 def test_penalty_scale_multiplies_all_but_the_tracking_terms():

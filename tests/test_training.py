@@ -144,6 +144,19 @@ def test_reward_system_scores_a_standing_robot_under_a_zero_command():
     assert np.array_equal(reward.GetOutputPort("foot_contact").Eval(context), np.ones(4))
 
 
+def test_reward_system_foot_heights_are_above_the_terrain_under_each_foot():
+    # What foot_clearance reads: the bottom of each foot sphere above the ground. Standing, the feet
+    # rest on it (to the contact's penetration); spawned 0.3 m higher, they hang 0.3 m above it.
+    m = reference_robot("a1")
+    _, simulator, reward = _standing_reward_diagram(m, standing_joint_targets(m))
+    simulator.AdvanceTo(1.5)
+    standing = reward._reward_inputs(reward.GetMyContextFromRoot(simulator.get_context())).foot_height[0]
+    assert np.all(np.abs(standing) < 3e-3), standing
+    _, simulator, reward = _standing_reward_diagram(m, standing_joint_targets(m), base_quat=[1.0, 0.0, 0.0, 0.0])
+    lifted = reward._reward_inputs(reward.GetMyContextFromRoot(simulator.get_context())).foot_height[0]
+    np.testing.assert_allclose(lifted, 0.3, atol=0.01)
+
+
 def test_reward_system_terminates_a_robot_on_its_back():
     m = reference_robot("a1")
     _, simulator, reward = _standing_reward_diagram(m, np.array(m.nominal_q), base_quat=[0.0, 1.0, 0.0, 0.0])
@@ -172,7 +185,7 @@ def test_worker_rollout_shapes_time_outs_and_reproducibility():
     a, b = RolloutWorker(spec).collect(_request(config)), RolloutWorker(spec).collect(_request(config))
     T, K = 25, 2
     assert a.actor.shape == (T, K, 77) and a.critic.shape == (T, K, 221) and a.history.shape == (T, K, 270)
-    assert a.actions.shape == (T, K, 12) and a.reward_terms.shape == (T, K, 13)
+    assert a.actions.shape == (T, K, 12) and a.reward_terms.shape == (T, K, len(REWARD_TERMS))
     # 0.1 s episodes = 10 steps: episodes that survive end in time-outs, bootstrapped with their final o^v.
     assert a.timeouts.sum() == len(a.timeout_index) == len(a.timeout_critic)
     assert np.all(a.dones[a.timeouts])

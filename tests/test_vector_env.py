@@ -33,7 +33,8 @@ def _env_config(**changes):
 @pytest.mark.parametrize("robot, kind, variant", [("a1", "flat", "moral_plus"), ("aliengo", "stairs", "ppal")])
 def test_vector_env_reproduces_the_training_loop_diagram(robot, kind, variant):
     env = _env_config()
-    weights = named_config("smoke").rewards
+    # foot_clearance is off by default; on here, so both sides must agree on the foot heights too.
+    weights = dataclasses.replace(named_config("smoke").rewards, foot_clearance=-5.0)
     networks = make_networks(variant, 3, NetworkConfig(action_std=0.3))
     terrain = FlatTerrain(0.0, 0.9) if kind == "flat" else make_terrain(kind, 0.6, 4)
     world = World(robot, 0, reference_robot(robot), kind, 0, terrain)

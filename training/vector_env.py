@@ -89,7 +89,6 @@ def _to_base(R: np.ndarray, v: np.ndarray) -> np.ndarray:
 @dataclass
 class VectorStep:
     """One control step of all K environments ((K, ...) arrays; see training.env.StepOutcome)."""
-
     actor_observation: np.ndarray
     action: np.ndarray
     reward_terms: np.ndarray
@@ -271,7 +270,7 @@ class VectorEnv:
         if self.variant.critic_heightmap:
             parts.append(self._sensor.scan)
         return {"x": x, "R": R, "v_B": v_B, "w_B": w_B, "foot_offset": foot_offset, "o_h": o_h, "history": history,
-                "critic": np.concatenate(parts, axis=1), "contact": feet_contact}
+                "critic": np.concatenate(parts, axis=1), "contact": feet_contact, "feet_W": feet_W}
 
     def refresh(self) -> None:
         """Recompute the observations at the current state (after resets)."""
@@ -388,13 +387,14 @@ class VectorEnv:
                                   self.weights.air_time_min_swing)
         foot_v = (v_shank + np.cross(w_shank, obs["foot_offset"]))[..., :2]  # velocity of each foot centre
         base_height = x[:, 6] - self._lookup("height", x[:, None, 4:6])[:, 0]
+        foot_height = obs["feet_W"][..., 2] - self._lookup("height", obs["feet_W"][..., :2]) - self._foot_radius[:, None]
         inputs = RewardInputs.trusted(
             command=self._command.copy(), base_lin_vel=obs["v_B"], base_ang_vel=obs["w_B"],
             gravity_base=R[:, 2, :], base_height=base_height, nominal_height=self._nominal_height,
             q=q, q_nominal=self._q_nominal, qd=qd, qd_prev=self._qd_prev,
             tau=pd_torques(self._q_des, q, qd, self._kp, self._kd, self._tau_max),
             q_des=self._q_des, q_des_prev=self._q_des_prev, q_des_prev2=self._q_des_prev2,
-            foot_contact=contact, foot_velocity_xy=foot_v, swing_time=swing["swing_time"],
+            foot_contact=contact, foot_velocity_xy=foot_v, foot_height=foot_height, swing_time=swing["swing_time"],
             last_swing_duration=swing["last_swing_duration"], first_contact=swing["first_contact"], dt=self.dt)
         terms = compute_rewards(inputs, self.weights)
         return np.stack([terms[name] for name in REWARD_TERMS], axis=1), base_height
