@@ -45,12 +45,14 @@ Conventions (all documented choices):
   per-term rewards are unclipped.
 - **Foot clearance** (ours; weight 0 = the paper's reward): the paper puts its
   controllers' failures on stairs and large steps down to "the absence of an
-  explicit foot-clearance term" (its hardware results). The kernel
-  ``sum_i (1 - c_i) max(h_t - h_i, 0)^2 ||v_f,xy,i||`` charges each swing foot
-  that moves sideways while lower than ``h_t``: h_i is the bottom of the foot
-  sphere above the terrain under its centre, h_t = ``foot_clearance_height``
-  x the robot's nominal standing height (so the target scales with the
-  morphology). One-sided: a higher swing is never charged; a foot lifted
+  explicit foot-clearance term" (its hardware results), and ours shuffle: the
+  shipped flat controllers' swing feet stay within 1-2 cm of the ground. The
+  kernel ``sum_i (1 - c_i) max(1 - h_i / h_t, 0)^2 ||v_f,xy,i||`` charges each
+  swing foot that moves sideways while lower than ``h_t``: h_i is the bottom
+  of the foot sphere above the terrain under its centre, h_t =
+  ``foot_clearance_height`` x the robot's nominal standing height. The
+  shortfall is relative, so the term weighs an A1 (h_t 7.5 cm) and an ANYmal C
+  (14 cm) alike. One-sided: a higher swing is never charged; a foot lifted
   straight up or put down is not charged either (its horizontal speed is 0).
 """
 
@@ -112,7 +114,7 @@ class RewardWeights:
     The paper prints -6; with its own bracket that sign rewards lifting feet while standing, so the
     sign is flipped to keep the intent (module docstring)."""
     foot_clearance: float = 0.0
-    """Swing-foot clearance (ours, not the paper's; 0 = off), kernel sum_i (1 - c_i) max(h_t - h_i, 0)^2
+    """Swing-foot clearance (ours, not the paper's; 0 = off), kernel sum_i (1 - c_i) max(1 - h_i / h_t, 0)^2
     ||v_f,xy,i||, h_i the foot's bottom above the terrain under it, h_t = foot_clearance_height x the
     nominal standing height (module docstring). A penalty: use a negative weight."""
     foot_clearance_height: float = FOOT_CLEARANCE_HEIGHT
@@ -318,7 +320,7 @@ def r_air_time(s: RewardInputs) -> np.ndarray:
 
 
 def r_foot_clearance(s: RewardInputs, height_fraction: float = FOOT_CLEARANCE_HEIGHT) -> np.ndarray:
-    shortfall = np.maximum(height_fraction * s.nominal_height[:, None] - s.foot_height, 0.0)
+    shortfall = np.maximum(1.0 - s.foot_height / (height_fraction * s.nominal_height[:, None]), 0.0)
     swinging = ~np.asarray(s.foot_contact, bool)
     return np.sum(swinging * np.square(shortfall) * np.linalg.norm(s.foot_velocity_xy, axis=-1), axis=-1)
 
