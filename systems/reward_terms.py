@@ -47,13 +47,16 @@ Conventions (all documented choices):
   controllers' failures on stairs and large steps down to "the absence of an
   explicit foot-clearance term" (its hardware results), and ours shuffle: the
   shipped flat controllers' swing feet stay within 1-2 cm of the ground. The
-  kernel ``sum_i (1 - c_i) max(1 - h_i / h_t, 0)^2 ||v_f,xy,i||`` charges each
-  swing foot that moves sideways while lower than ``h_t``: h_i is the bottom
-  of the foot sphere above the terrain under its centre, h_t =
-  ``foot_clearance_height`` x the robot's nominal standing height. The
-  shortfall is relative, so the term weighs an A1 (h_t 7.5 cm) and an ANYmal C
-  (14 cm) alike. One-sided: a higher swing is never charged; a foot lifted
-  straight up or put down is not charged either (its horizontal speed is 0).
+  kernel ``sum_i max(1 - h_i / h_t, 0)^2 ||v_f,xy,i||`` charges each foot that
+  moves horizontally while lower than ``h_t``: h_i is the bottom of the foot
+  sphere above the terrain under its centre, h_t = ``foot_clearance_height`` x
+  the robot's nominal standing height. The shortfall is relative, so the term
+  weighs an A1 (h_t 7.5 cm) and an ANYmal C (14 cm) alike. One-sided: a higher
+  foot is never charged; a foot lifted straight up, put down or planted is not
+  charged either (its horizontal speed is 0). Not gated by contact, on purpose:
+  charging only the feet in the air let a policy escape it by sliding its feet
+  along the ground instead (foot_slip charges that 6x less), which the first
+  run with it did (docs/training.md, MorAL_blind stage 9).
 """
 
 
@@ -114,8 +117,8 @@ class RewardWeights:
     The paper prints -6; with its own bracket that sign rewards lifting feet while standing, so the
     sign is flipped to keep the intent (module docstring)."""
     foot_clearance: float = 0.0
-    """Swing-foot clearance (ours, not the paper's; 0 = off), kernel sum_i (1 - c_i) max(1 - h_i / h_t, 0)^2
-    ||v_f,xy,i||, h_i the foot's bottom above the terrain under it, h_t = foot_clearance_height x the
+    """Swing-foot clearance (ours, not the paper's; 0 = off), kernel sum_i max(1 - h_i / h_t, 0)^2 ||v_f,xy,i||,
+    h_i the foot's bottom above the terrain under it, h_t = foot_clearance_height x the
     nominal standing height (module docstring). A penalty: use a negative weight."""
     foot_clearance_height: float = FOOT_CLEARANCE_HEIGHT
     """Clearance target h_t of the foot_clearance term, a fraction of the nominal standing height, in (0, 1)."""
@@ -321,8 +324,7 @@ def r_air_time(s: RewardInputs) -> np.ndarray:
 
 def r_foot_clearance(s: RewardInputs, height_fraction: float = FOOT_CLEARANCE_HEIGHT) -> np.ndarray:
     shortfall = np.maximum(1.0 - s.foot_height / (height_fraction * s.nominal_height[:, None]), 0.0)
-    swinging = ~np.asarray(s.foot_contact, bool)
-    return np.sum(swinging * np.square(shortfall) * np.linalg.norm(s.foot_velocity_xy, axis=-1), axis=-1)
+    return np.sum(np.square(shortfall) * np.linalg.norm(s.foot_velocity_xy, axis=-1), axis=-1)
 
 
 KERNELS = {

@@ -79,10 +79,10 @@ EXPECTED_KERNELS = {
     # env 0 moving: LF touches down after 0.7 s -> 0.7 - 0.5 (RF's 0.9 is no touchdown);
     # env 1 zero command: -(0.25 + 0.1), its touchdown is ignored
     "air_time": [0.2, -0.35],
-    # Target 0.25 x 0.40 = 0.10 m. Env 0: swing feet 2 (0.04 m, 60 % short, at sqrt(2) m/s) and 3
-    # (0.15 m, clear); stance feet are never charged (foot 0 slides at 0.5 m/s on the ground).
-    # Env 1: swing feet 1 (0.07 m, 30 % short, 5 m/s) and 3 (exactly at the target).
-    "foot_clearance": [0.36 * np.sqrt(2.0), 0.09 * 5.0],
+    # Target 0.25 x 0.40 = 0.10 m. Env 0: foot 0 slides on the ground at 0.5 m/s (all short), foot 1
+    # stands still (free), foot 2 swings at 0.04 m (60 % short) at sqrt(2) m/s, foot 3 at 0.15 m (clear).
+    # Env 1: foot 1 at 0.07 m (30 % short) at 5 m/s, foot 3 exactly at the target, feet 0 and 2 still.
+    "foot_clearance": [0.5 + 0.36 * np.sqrt(2.0), 0.09 * 5.0],
 }
 
 
@@ -235,11 +235,11 @@ def test_air_time_min_swing_is_checked():
 
 
 def test_foot_clearance_weight_and_target_height():
-    # Target 0.5 x 0.40 = 0.20 m: env 0 feet 2 (80 % short, sqrt(2) m/s) and 3 (25 % short, 2 m/s);
-    # env 1 feet 1 (65 % short, 5 m/s) and 3 (50 % short, sqrt(2) m/s). Stance feet are still free.
+    # Target 0.5 x 0.40 = 0.20 m: env 0 feet 0 (on the ground, 0.5 m/s), 2 (80 % short, sqrt(2) m/s)
+    # and 3 (25 % short, 2 m/s); env 1 feet 1 (65 % short, 5 m/s) and 3 (50 % short, sqrt(2) m/s).
     w = RewardWeights(foot_clearance=-2.0, foot_clearance_height=0.5)
     got = compute_rewards(_state(), w)["foot_clearance"]
-    kernel = [0.64 * np.sqrt(2.0) + 0.0625 * 2.0, 0.4225 * 5.0 + 0.25 * np.sqrt(2.0)]
+    kernel = [0.5 + 0.64 * np.sqrt(2.0) + 0.0625 * 2.0, 0.4225 * 5.0 + 0.25 * np.sqrt(2.0)]
     np.testing.assert_allclose(got, -2.0 * DT * np.array(kernel), rtol=1e-12)
     # Off by default, so the paper's reward is unchanged.
     assert np.all(compute_rewards(_state())["foot_clearance"] == 0.0)
