@@ -46,7 +46,7 @@ Conventions (all documented choices):
 - **Foot clearance** (ours; weight 0 = the paper's reward): the paper puts its
   controllers' failures on stairs and large steps down to "the absence of an
   explicit foot-clearance term" (its hardware results), and ours shuffle: the
-  shipped flat controllers' swing feet stay within 1-2 cm of the ground. The
+  shipped flat controllers' feet stay within 1-3 cm of the ground. The
   kernel ``sum_i max(1 - h_i / h_t, 0)^2 ||v_f,xy,i||`` charges each foot that
   moves horizontally while lower than ``h_t``: h_i is the bottom of the foot
   sphere above the terrain under its centre, h_t = ``foot_clearance_height`` x

@@ -22,6 +22,11 @@ def test_simulate_json_from_subprocess():
     # Standing still: the lowest point is the final height give or take the settling, upright.
     assert result["nominal_base_height"] / 2 < result["min_base_height"] <= result["final_base_height"] + 1e-9
     assert 0 <= result["max_tilt_deg"] < 5
+    # Standing on its four feet: each foot's bottom rests on the ground, to the contact's millimetres.
+    feet = result["foot_heights"]
+    assert feet["legs"] == ["LF", "RF", "LH", "RH"] and feet["samples"] == 20
+    assert all(abs(h) < 3e-3 for h in feet["max"] + feet["median"]), feet
+    assert feet["fraction_above_0.02"] == 0.0
 
 
 def test_simulate_html_replay(tmp_path):
@@ -57,6 +62,9 @@ def test_simulate_without_arguments_runs_the_default_demo():
     assert result["falls"] == 0
     assert forward["mean_velocity"][0] > 0.5 * forward["command"][0]
     assert turn["mean_velocity"][2] > 0.5 * turn["command"][2]
+    # Walking, the feet leave the ground (their heights are reported per phase as the tracking is).
+    walk = result["foot_heights"]["phases"][1]
+    assert walk["name"] == "forward" and max(walk["max"]) > 0.005
 
 
 def test_simulate_standing_refuses_a_controller():

@@ -109,6 +109,7 @@ def run(args) -> int:
 
     from pydrake.systems.analysis import Simulator
 
+    from diagrams.foot_heights import FootHeightRecorder
     from diagrams.monitor import run_monitored
     from diagrams.simulation import SimulationConfig, make_simulation_diagram
     from diagrams.standing import standing_joint_targets
@@ -149,12 +150,18 @@ def run(args) -> int:
         context = root.CreateDefaultContext()
         loop.set_initial_state(context, seed=args.seed)
         tracking = TrackingRecorder(root)
+    feet = FootHeightRecorder(root, sim)
+
+    def on_check(ctx):
+        feet.accumulate(ctx)
+        if tracking is not None:
+            tracking.accumulate(ctx)
+
     simulator = Simulator(root, context)
     if meshcat is not None and args.html:
         sim.meshcat_visualizer.StartRecording()
     simulator.Initialize()
-    stats = run_monitored(sim, simulator, seconds, stop_on_failure=False,
-                          on_check=tracking.accumulate if tracking else None)
+    stats = run_monitored(sim, simulator, seconds, stop_on_failure=False, on_check=on_check)
     if meshcat is not None and args.html:
         sim.meshcat_visualizer.StopRecording()
         sim.meshcat_visualizer.PublishRecording()
@@ -187,9 +194,12 @@ def run(args) -> int:
         "html": str(args.html) if args.html else None,
         "meshcat_url": meshcat.web_url() if meshcat is not None else None,
     }
+    until = stats.failure_time if stats.fell else float("inf")
     if tracking is not None:
         # Up to the fall, as ppal evaluate does: a robot lying on the ground tracks nothing.
-        result["tracking"] = tracking.summary(schedule, until=stats.failure_time if stats.fell else float("inf"))
+        result["tracking"] = tracking.summary(schedule, until=until)
+    # How high the feet swing (m, the bottom of each foot sphere above the terrain under it), per leg.
+    result["foot_heights"] = feet.summary(schedule, until=until)
     human = (f"{morphology.name} on {sim.terrain.name} ({controller}): {stats.simulated_seconds:.2f} s simulated in "
              f"{stats.wall_seconds:.2f} s (x{stats.real_time_factor:.1f} real time), final base height "
              f"{stats.final_base_height:.3f} m (nominal {stats.nominal_height:.3f}), "
