@@ -1,9 +1,16 @@
-"""How high a closed loop's feet swing, sampled at the monitor's checks (``ppal simulate --json``).
+"""How high and how long a closed loop's feet swing, sampled at the monitor's checks (``ppal simulate --json``).
 
 A foot's height is the bottom of its foot sphere above the terrain under the sphere's centre, the
 quantity the optional ``rewards.foot_clearance`` term reads (systems/reward_terms.py). A gait whose
 feet stay within a centimetre or two of the ground catches the edge of any step higher than that,
 which is why the stair grid fails (docs/training.md, "What we learned").
+
+A swing is a run of samples in which the foot touches no ground (the plant's contact results, as
+the reward's air-time term sees them), with contact before and after it. Its duration and apex tell
+a stride from a tap: a trot swings each foot 2-3 times a second for 0.15-0.3 s, while a policy that
+hops its feet 10-20 ms at a time, a centimetre high, has learnt to move without stepping. Sample at
+the control period (``ppal simulate`` does, through :meth:`FootHeightRecorder.monitor`) or the
+shortest swings fall between samples.
 """
 
 from __future__ import annotations
@@ -13,41 +20,88 @@ import math
 import numpy as np
 
 from models.morphology import LEG_NAMES
+from systems.contacts import summarize_contacts
 
 THRESHOLDS_M = (0.02, 0.04)
 """Heights whose exceedance fraction the summary reports, m (the stair grid's lowest risers)."""
 
 
 class FootHeightRecorder:
-    """Records (t, the four foot heights, LEG_NAMES order) at every call of :meth:`accumulate`."""
+    """Records (t, the four foot heights and ground contacts, LEG_NAMES order) at every call of
+    :meth:`accumulate`."""
 
     def __init__(self, diagram, sim):
         self._poses = diagram.GetOutputPort("body_poses")
+        self._contact_results = diagram.GetOutputPort("contact_results")
+        self._indices = sim.indices
         self._bodies = [int(b) for b in sim.indices.shank_body_indices]
         self._centres = [np.asarray(sim.morphology.foot_sphere_center(leg), float) for leg in LEG_NAMES]
         self._radius = float(sim.morphology.foot_radius)
         self._terrain = sim.terrain
-        self.times, self.heights = [], []
+        self.times, self.heights, self.contacts = [], [], []
 
     def accumulate(self, context) -> None:
         poses = self._poses.Eval(context)
         centres = np.array([poses[b].multiply(c) for b, c in zip(self._bodies, self._centres)])
         self.times.append(float(context.get_time()))
         self.heights.append(centres[:, 2] - np.asarray(self._terrain.height(centres[:, :2]), float) - self._radius)
+        touching = summarize_contacts(self._contact_results.Eval(context), self._indices).foot_ground
+        self.contacts.append([g in touching for g in self._indices.foot_geometry_by_leg])
+
+    def monitor(self, period: float):
+        """A ``Simulator.set_monitor`` callback that accumulates at the end of the first simulator step
+        at or after each multiple of `period` s from `period` on (not the spawn pose at 0, as the
+        monitor's checks); it leaves the steps where they are (an AdvanceTo per sample would not)."""
+        next_time = [period]
+
+        def on_step(context):
+            t = context.get_time()
+            if t >= next_time[0] - 1e-9:
+                self.accumulate(context)
+                next_time[0] = (math.floor(t / period + 1e-6) + 1) * period
+        return on_step
 
     def summary(self, schedule=None, until: float = math.inf) -> dict:
         """Per leg, over the samples up to `until` (e.g. a fall): median, 90th percentile and highest
-        foot height (m), and the fraction of samples above each of THRESHOLDS_M; with a CommandSchedule
-        the same per phase."""
+        foot height (m), the fraction of samples above each of THRESHOLDS_M, and the swings
+        (:func:`swing_stats`); with a CommandSchedule the same per phase."""
         t = np.asarray(self.times, float)
         h = np.asarray(self.heights, float).reshape(-1, len(LEG_NAMES))
+        c = np.asarray(self.contacts, bool).reshape(-1, len(LEG_NAMES))
         keep = t <= until + 1e-9
-        t, h = t[keep], h[keep]
-        out = {"legs": list(LEG_NAMES), **_stats(h)}
+        t, h, c = t[keep], h[keep], c[keep]
+        period = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
+        out = {"legs": list(LEG_NAMES), **_stats(h), "swings": swing_stats(h, c, period)}
         if schedule is not None:
             index = schedule.phase_index(t)
-            out["phases"] = [{"name": p.name, **_stats(h[index == i])} for i, p in enumerate(schedule.phases)]
+            out["phases"] = [{"name": p.name, **_stats(h[index == i]),
+                              "swings": swing_stats(h[index == i], c[index == i], period)}
+                             for i, p in enumerate(schedule.phases)]
         return out
+
+
+def swing_stats(heights: np.ndarray, contacts: np.ndarray, period: float) -> dict:
+    """Per leg, the complete swings in evenly spaced samples (`period` s apart) of foot heights
+    (n, 4) and ground contacts (n, 4): how many per second, their median duration (samples out of
+    contact times `period`, s) and their median and highest apex (m). A swing cut by the start or end
+    of the samples is not counted."""
+    n = len(heights)
+    seconds = n * period
+    legs = {"per_second": [], "median_duration": [], "median_apex": [], "max_apex": []}
+    for leg in range(heights.shape[1] if heights.ndim == 2 else len(LEG_NAMES)):
+        durations, apexes = [], []
+        air = ~contacts[:, leg] if n else np.zeros(0, bool)
+        # Runs of True in `air`: their starts and (exclusive) ends.
+        edges = np.diff(np.concatenate([[0], air.astype(int), [0]]))
+        for start, end in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)):
+            if start > 0 and end < n:
+                durations.append((end - start) * period)
+                apexes.append(float(heights[start:end, leg].max()))
+        legs["per_second"].append(len(durations) / seconds if seconds > 0 else None)
+        legs["median_duration"].append(float(np.median(durations)) if durations else None)
+        legs["median_apex"].append(float(np.median(apexes)) if apexes else None)
+        legs["max_apex"].append(max(apexes) if apexes else None)
+    return {"sample_period": period, **legs}
 
 
 def _stats(h: np.ndarray) -> dict:

@@ -24,9 +24,12 @@ def test_simulate_json_from_subprocess():
     assert 0 <= result["max_tilt_deg"] < 5
     # Standing on its four feet: each foot's bottom rests on the ground, to the contact's millimetres.
     feet = result["foot_heights"]
-    assert feet["legs"] == ["LF", "RF", "LH", "RH"] and feet["samples"] == 20
+    assert feet["legs"] == ["LF", "RF", "LH", "RH"] and feet["samples"] == 100  # every 10 ms to 1 s
     assert all(abs(h) < 3e-3 for h in feet["max"] + feet["median"]), feet
     assert feet["fraction_above_0.02"] == 0.0
+    # ... and never leaves it: no swings.
+    assert feet["swings"]["sample_period"] == pytest.approx(0.01)
+    assert feet["swings"]["per_second"] == [0.0] * 4 and feet["swings"]["median_duration"] == [None] * 4
 
 
 def test_simulate_html_replay(tmp_path):
@@ -65,6 +68,9 @@ def test_simulate_without_arguments_runs_the_default_demo():
     # Walking, the feet leave the ground (their heights are reported per phase as the tracking is).
     walk = result["foot_heights"]["phases"][1]
     assert walk["name"] == "forward" and max(walk["max"]) > 0.005
+    swings = walk["swings"]
+    assert all(n > 0 for n in swings["per_second"]), swings
+    assert all(0 < d < 4.0 for d in swings["median_duration"]) and all(a > 0 for a in swings["median_apex"])
 
 
 def test_simulate_standing_refuses_a_controller():

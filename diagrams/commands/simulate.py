@@ -153,11 +153,13 @@ def run(args) -> int:
     feet = FootHeightRecorder(root, sim)
 
     def on_check(ctx):
-        feet.accumulate(ctx)
         if tracking is not None:
             tracking.accumulate(ctx)
 
     simulator = Simulator(root, context)
+    # The feet every control period (a 10 ms tap is a swing too), from a monitor: extra AdvanceTo
+    # stops would move the simulator's steps and with them, chaotically, every number it reports.
+    simulator.set_monitor(feet.monitor(config.control_period))
     if meshcat is not None and args.html:
         sim.meshcat_visualizer.StartRecording()
     simulator.Initialize()
