@@ -19,28 +19,37 @@ NUM_FEET = len(LEG_NAMES)
 
 
 def swing_bookkeeping(in_contact: np.ndarray, was_in_contact: np.ndarray, swing_before: np.ndarray, dt: float,
-                      min_swing: float) -> dict[str, np.ndarray]:
-    """The air-time term's view of one control step of each foot.
+                      min_swing: float, apex_before: np.ndarray) -> dict[str, np.ndarray]:
+    """The air-time and swing-height terms' view of one control step of each foot.
 
     `swing_before` is the raw swing clock at the previous tick (time out of contact,
-    0 in contact). Contact flicker is not a swing: a loss of contact shorter than
-    `min_swing` (RewardWeights.air_time_min_swing) neither ends in a scored touchdown
-    nor counts as time in the air. Returns the scored ``swing_time``,
-    ``first_contact`` (bool) and ``last_swing_duration`` (where first_contact).
+    0 in contact), `apex_before` the highest foot height of the swing so far, at the
+    ticks (0 in contact; :func:`swing_apex_at_tick`). Contact flicker is not a swing: a
+    loss of contact shorter than `min_swing` (RewardWeights.air_time_min_swing) neither
+    ends in a scored touchdown nor counts as time in the air. Returns the scored
+    ``swing_time``, ``first_contact`` (bool), and ``last_swing_duration`` and
+    ``last_swing_apex`` (where first_contact).
     """
     threshold = min_swing - 1e-9
     swing_now = np.where(in_contact, 0.0, swing_before + dt)
     touchdown = in_contact & ~was_in_contact & (swing_before >= threshold)
     return {"swing_time": np.where(swing_now >= threshold, swing_now, 0.0), "first_contact": touchdown,
-            "last_swing_duration": np.where(touchdown, swing_before + dt, 0.0)}
+            "last_swing_duration": np.where(touchdown, swing_before + dt, 0.0),
+            "last_swing_apex": np.where(touchdown, apex_before, 0.0)}
+
+
+def swing_apex_at_tick(in_contact: np.ndarray, apex_before: np.ndarray, foot_height: np.ndarray) -> np.ndarray:
+    """The swing apex stored at a control tick: 0 for a foot in contact, else the higher of the
+    stored apex and the foot's height now."""
+    return np.where(in_contact, 0.0, np.maximum(apex_before, foot_height))
 
 
 class RewardSystem(LeafSystem):
-    """The reward terms (the paper's 13 and foot_clearance) of the step that has just ended, and whether the episode must end.
+    """The reward terms (the paper's 13, foot_clearance and swing_height) of the step that has just ended, and whether the episode must end.
 
     Timing: the periodic update at tick t (offset 0, ``control_period``) stores
     what the terms need from the past — q-dot_t, q_des_{t-1}, q_des_{t-2},
-    the foot contacts and swing times at t. The outputs are direct
+    the foot contacts, swing times and swing apexes at t. The outputs are direct
     feedthrough: evaluated at t + dt, before that tick's events, they combine
     the current plant state with the held q_des_t (the command executed over
     the step) and the stored past, so they score exactly the transition
@@ -76,7 +85,7 @@ class RewardSystem(LeafSystem):
     - ``joint_torques`` (12): torques applied over the step that just ended.
     - ``body_poses`` / ``body_spatial_velocities``: the plant's, for foot positions and slip.
     - ``contact_results``: the plant's ContactResults.
-    - ``reward_terms`` (14): weighted (and dt-scaled) terms in ``REWARD_TERMS`` order.
+    - ``reward_terms`` (15): weighted (and dt-scaled) terms in ``REWARD_TERMS`` order.
     - ``termination`` (1): 1.0 on self-collision or non-foot ground contact.
     - ``foot_contact`` (4): 1.0 for each foot (LEG_NAMES order) touching the ground.
     """
@@ -110,6 +119,7 @@ class RewardSystem(LeafSystem):
         self._q_des_prev2 = self.DeclareDiscreteState(NUM_JOINTS)
         self._contact_prev = self.DeclareDiscreteState(NUM_FEET)
         self._swing_time = self.DeclareDiscreteState(NUM_FEET)
+        self._swing_apex = self.DeclareDiscreteState(NUM_FEET)
         self._primed = self.DeclareDiscreteState(1)
         self.DeclarePeriodicDiscreteUpdateEvent(self._dt, 0.0, self.DoStorePast)
         # Every output and the update classify the contacts: once per contact-results change.
@@ -142,12 +152,28 @@ class RewardSystem(LeafSystem):
             get = lambda i: context.get_discrete_state(i).get_value()
             return {"qd_prev": get(self._qd_prev), "q_des_prev": get(self._q_des_prev),
                     "q_des_prev2": get(self._q_des_prev2), "contact_prev": get(self._contact_prev),
-                    "swing_time": get(self._swing_time)}
+                    "swing_time": get(self._swing_time), "swing_apex": get(self._swing_apex)}
         x = self._state_port.Eval(context)
         q_des = self._q_des_port.Eval(context)
         contact = self._foot_contact(context)
         return {"qd_prev": x[25:37], "q_des_prev": q_des, "q_des_prev2": q_des, "contact_prev": contact,
-                "swing_time": np.zeros(NUM_FEET)}
+                "swing_time": np.zeros(NUM_FEET), "swing_apex": np.zeros(NUM_FEET)}
+
+    def _feet(self, context, velocities: bool = True) -> tuple[np.ndarray, np.ndarray | None]:
+        """Each foot's height (bottom of its sphere above the terrain under its centre, (4,)) and, if
+        asked, the world xy velocity of its centre ((4, 2))."""
+        poses = self._poses_port.Eval(context)
+        w, v, r, p = (np.empty((NUM_FEET, 3)) for _ in range(4))
+        for i, b in enumerate(self._indices.shank_body_indices):
+            r[i] = poses[int(b)].rotation().multiply(self._foot_centers[i])
+            p[i] = poses[int(b)].translation() + r[i]  # foot sphere centre, world
+        foot_h = p[:, 2] - self._terrain.height(p[:, :2]) - self._foot_radius
+        if not velocities:
+            return foot_h, None
+        twists = self._velocities_port.Eval(context)
+        for i, b in enumerate(self._indices.shank_body_indices):
+            w[i], v[i] = twists[int(b)].rotational(), twists[int(b)].translational()
+        return foot_h, (v + np.cross(w, r))[:, :2]
 
     def _reward_inputs(self, context) -> RewardInputs:
         x = self._state_port.Eval(context)
@@ -156,17 +182,8 @@ class RewardSystem(LeafSystem):
         contact = self._foot_contact(context)
         in_contact = contact > 0.5
         swing = swing_bookkeeping(in_contact, past["contact_prev"] > 0.5, past["swing_time"], self._dt,
-                                  self._weights.air_time_min_swing)
-        poses = self._poses_port.Eval(context)
-        velocities = self._velocities_port.Eval(context)
-        w, v, r, p = (np.empty((NUM_FEET, 3)) for _ in range(4))
-        for i, b in enumerate(self._indices.shank_body_indices):
-            V = velocities[int(b)]
-            w[i], v[i] = V.rotational(), V.translational()
-            r[i] = poses[int(b)].rotation().multiply(self._foot_centers[i])
-            p[i] = poses[int(b)].translation() + r[i]  # foot sphere centre, world
-        foot_v = (v + np.cross(w, r))[:, :2]  # velocity of each foot sphere centre, world xy
-        foot_h = p[:, 2] - self._terrain.height(p[:, :2]) - self._foot_radius
+                                  self._weights.air_time_min_swing, past["swing_apex"])
+        foot_h, foot_v = self._feet(context)
         base_xy = x[4:6].reshape(1, 2)
         one = lambda a: np.asarray(a, float)[None]
         return RewardInputs.trusted(
@@ -182,7 +199,8 @@ class RewardSystem(LeafSystem):
             q_des_prev2=one(past["q_des_prev2"]),
             foot_contact=one(in_contact), foot_velocity_xy=one(foot_v),
             swing_time=one(swing["swing_time"]), last_swing_duration=one(swing["last_swing_duration"]),
-            first_contact=one(swing["first_contact"]), foot_height=one(foot_h), dt=self._dt)
+            first_contact=one(swing["first_contact"]), foot_height=one(foot_h),
+            last_swing_apex=one(swing["last_swing_apex"]), dt=self._dt)
 
     # --- callbacks ----------------------------------------------------------------------------
     def CalcRewardTerms(self, context, output: BasicVector) -> None:
@@ -201,11 +219,13 @@ class RewardSystem(LeafSystem):
         contact = self._foot_contact(context)
         # The swing clock at this tick, as the outputs computed it for the step that just ended.
         swing = np.where(contact > 0.5, 0.0, past["swing_time"] + self._dt)
+        apex = swing_apex_at_tick(contact > 0.5, past["swing_apex"], self._feet(context, velocities=False)[0])
         if context.get_discrete_state(self._primed).GetAtIndex(0) == 0:
-            swing = np.zeros(NUM_FEET)
+            swing = apex = np.zeros(NUM_FEET)
         discrete_state.get_mutable_vector(self._qd_prev).SetFromVector(x[25:37])
         discrete_state.get_mutable_vector(self._q_des_prev2).SetFromVector(past["q_des_prev"])
         discrete_state.get_mutable_vector(self._q_des_prev).SetFromVector(self._q_des_port.Eval(context))
         discrete_state.get_mutable_vector(self._contact_prev).SetFromVector(contact)
         discrete_state.get_mutable_vector(self._swing_time).SetFromVector(swing)
+        discrete_state.get_mutable_vector(self._swing_apex).SetFromVector(apex)
         discrete_state.get_mutable_vector(self._primed).SetAtIndex(0, 1.0)

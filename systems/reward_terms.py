@@ -1,5 +1,5 @@
 """The paper's 13 reward terms (its "Reward term definitions" table), batched over N environments,
-and one term of ours, ``foot_clearance``, off by default.
+and two terms of ours, ``foot_clearance`` and ``swing_height``, off by default.
 
 Each term is a *kernel* (a named function ``r_<term>(inputs)`` returning the
 unweighted (N,) value) times a weight from :class:`RewardWeights`. The
@@ -57,6 +57,15 @@ Conventions (all documented choices):
   charging only the feet in the air let a policy escape it by sliding its feet
   along the ground instead (foot_slip charges that 6x less), which the first
   run with it did (docs/training.md, MorAL_blind stage 9).
+- **Swing height** (ours; weight 0 = the paper's reward): the same clearance as a
+  reward paid once per swing at its touchdown, as the air-time term is, so that
+  neither slowing down nor sliding the feet escapes it (both did escape
+  foot_clearance). Moving command: ``sum_i first_contact_i min(a_i / h_t, 1)``,
+  a_i the highest foot height of the swing that just ended (sampled at the
+  control ticks), h_t as foot_clearance's; zero command: 0. Swings the air-time
+  term does not count (``air_time_min_swing``) earn nothing, so the 20 ms
+  taps our controllers move with do not pay; a weight equal to air_time's (6)
+  makes a swing of full height worth more than its air-time cost at any length.
 """
 
 
@@ -75,10 +84,10 @@ AIR_TIME_TARGET = 0.5
 REWARD_TERMS = (
     "lin_vel", "ang_vel", "orientation", "height", "undesired_motion", "joint_position", "joint_velocity",
     "joint_acceleration", "joint_torque", "action_smoothness", "action_smoothness_2", "foot_slip", "air_time",
-    "foot_clearance",
+    "foot_clearance", "swing_height",
 )
-"""The paper's 13 terms in the order of its reward table, then ours (foot_clearance, weight 0 by
-default); also RewardWeights' field names."""
+"""The paper's 13 terms in the order of its reward table, then ours (foot_clearance, swing_height,
+weight 0 by default); also RewardWeights' field names."""
 
 FOOT_CLEARANCE_HEIGHT = 0.25
 """Default swing-foot clearance target as a fraction of the nominal standing height (A1 0.3 m -> 7.5 cm)."""
@@ -120,8 +129,13 @@ class RewardWeights:
     """Swing-foot clearance (ours, not the paper's; 0 = off), kernel sum_i max(1 - h_i / h_t, 0)^2 ||v_f,xy,i||,
     h_i the foot's bottom above the terrain under it, h_t = foot_clearance_height x the
     nominal standing height (module docstring). A penalty: use a negative weight."""
+    swing_height: float = 0.0
+    """Swing height (ours, not the paper's; 0 = off), paid at touchdown under a moving command, kernel
+    sum_i first_contact_i min(a_i / h_t, 1), a_i the swing's highest foot height, h_t as foot_clearance's
+    (module docstring). A reward: use a positive weight."""
     foot_clearance_height: float = FOOT_CLEARANCE_HEIGHT
-    """Clearance target h_t of the foot_clearance term, a fraction of the nominal standing height, in (0, 1)."""
+    """Clearance target h_t of the foot_clearance and swing_height terms, a fraction of the nominal
+    standing height, in (0, 1)."""
     termination: float = -0.2
     """One-off penalty on the step that ends an episode early (self-collision or non-foot ground
     contact); never scaled by dt."""
@@ -135,7 +149,10 @@ class RewardWeights:
     Shorter gaps are contact flicker (a foot tapping under action noise, or bouncing on the compliant
     contact) and count as stance: without this, 85 % of the "swings" of a standing policy were 1-2
     control ticks, each a -0.03 touchdown penalty. legged_gym filters the same way (contact OR the
-    previous step's contact, one 20 ms step); 0.025 s drops gaps of 1 and 2 ticks at 100 Hz."""
+    previous step's contact, one 20 ms step); 0.025 s drops gaps of 1 and 2 ticks at 100 Hz. The price:
+    at 100 Hz a walking policy can hop a foot for two ticks and pay nothing, and ours do (every shipped
+    controller taps its feet 8-20 times a second for a median 20-30 ms, docs/training.md); 0 counts
+    every loss of contact."""
 
     def __post_init__(self):
         for f in dataclasses.fields(self):
@@ -165,7 +182,7 @@ _SHAPES = {
     "q": (12,), "q_nominal": (12,), "qd": (12,), "qd_prev": (12,), "tau": (12,),
     "q_des": (12,), "q_des_prev": (12,), "q_des_prev2": (12,),
     "foot_contact": (4,), "foot_velocity_xy": (4, 2), "swing_time": (4,), "last_swing_duration": (4,),
-    "first_contact": (4,), "foot_height": (4,),
+    "first_contact": (4,), "foot_height": (4,), "last_swing_apex": (4,),
 }
 _BOOL_FIELDS = ("foot_contact", "first_contact")
 
@@ -214,6 +231,9 @@ class RewardInputs:
     """(N, 4) bool, touchdown on this step."""
     foot_height: np.ndarray
     """(N, 4) bottom of each foot sphere above the terrain under its centre, m (foot_clearance)."""
+    last_swing_apex: np.ndarray
+    """(N, 4) highest foot_height of the swing that ended at this step's touchdown, m (read where
+    first_contact; swing_height)."""
     dt: float
     """Control period, s (> 0)."""
 
@@ -327,24 +347,30 @@ def r_foot_clearance(s: RewardInputs, height_fraction: float = FOOT_CLEARANCE_HE
     return np.sum(np.square(shortfall) * np.linalg.norm(s.foot_velocity_xy, axis=-1), axis=-1)
 
 
+def r_swing_height(s: RewardInputs, height_fraction: float = FOOT_CLEARANCE_HEIGHT) -> np.ndarray:
+    reached = np.clip(s.last_swing_apex / (height_fraction * s.nominal_height[:, None]), 0.0, 1.0)
+    return np.where(is_zero_command(s.command), 0.0, np.sum(s.first_contact * reached, axis=-1))
+
+
 KERNELS = {
     "lin_vel": r_lin_vel, "ang_vel": r_ang_vel, "orientation": r_orientation, "height": r_height,
     "undesired_motion": r_undesired_motion, "joint_position": r_joint_position,
     "joint_velocity": r_joint_velocity, "joint_acceleration": r_joint_acceleration,
     "joint_torque": r_joint_torque, "action_smoothness": r_action_smoothness,
     "action_smoothness_2": r_action_smoothness_2, "foot_slip": r_foot_slip, "air_time": r_air_time,
-    "foot_clearance": r_foot_clearance,
+    "foot_clearance": r_foot_clearance, "swing_height": r_swing_height,
 }
 assert tuple(KERNELS) == REWARD_TERMS
+_CLEARANCE_TERMS = ("foot_clearance", "swing_height")
+"""The kernels parametrised by RewardWeights.foot_clearance_height."""
 
 
 def compute_rewards(inputs: RewardInputs, weights: RewardWeights | None = None) -> dict[str, np.ndarray]:
     """Every term, weighted (and times dt when weights.scale_by_dt), as (N,) arrays keyed by REWARD_TERMS."""
     w = RewardWeights() if weights is None else weights
     scale = inputs.dt if w.scale_by_dt else 1.0
-    out = {name: getattr(w, name) * scale * kernel(inputs) for name, kernel in KERNELS.items()
-           if name != "foot_clearance"}
-    out["foot_clearance"] = w.foot_clearance * scale * r_foot_clearance(inputs, w.foot_clearance_height)
+    out = {name: getattr(w, name) * scale * (kernel(inputs, w.foot_clearance_height) if name in _CLEARANCE_TERMS
+                                             else kernel(inputs)) for name, kernel in KERNELS.items()}
     return out
 
 

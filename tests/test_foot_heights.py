@@ -32,3 +32,33 @@ def test_swing_stats_counts_complete_swings_with_their_duration_and_apex():
 def test_swing_stats_of_no_samples():
     out = swing_stats(np.zeros((0, 4)), np.zeros((0, 4), bool), 0.0)
     assert out["per_second"] == [None] * 4 and out["max_apex"] == [None] * 4
+
+
+def test_the_recorders_monitor_samples_every_period_and_leaves_the_simulation_as_it_was():
+    """A drop onto the ground: the monitor samples at the control ticks (not at the spawn pose) and
+    the state the simulator reaches is bit for bit the one it reaches without it."""
+    from pydrake.systems.analysis import Simulator
+
+    from diagrams.foot_heights import FootHeightRecorder
+    from diagrams.simulation import SimulationConfig, make_simulation_diagram
+    from diagrams.standing import standing_joint_targets
+    from models.reference_robots import reference_robot
+
+    morphology = reference_robot("a1")
+    states = []
+    for monitored in (False, True):
+        sim = make_simulation_diagram(morphology, SimulationConfig())
+        context = sim.diagram.CreateDefaultContext()
+        sim.set_spawn_state(context)
+        sim.diagram.GetInputPort("joint_position_command").FixValue(context, standing_joint_targets(morphology))
+        simulator = Simulator(sim.diagram, context)
+        feet = FootHeightRecorder(sim.diagram, sim)
+        if monitored:
+            simulator.set_monitor(feet.monitor(0.01))
+        simulator.Initialize()
+        simulator.AdvanceTo(0.3)
+        states.append(sim.diagram.GetOutputPort("robot_state").Eval(context).copy())
+    np.testing.assert_array_equal(states[0], states[1])
+    assert np.allclose(feet.times, np.arange(1, 31) * 0.01)
+    summary = feet.summary()
+    assert summary["samples"] == 30 and summary["swings"]["sample_period"] == pytest.approx(0.01)

@@ -48,6 +48,7 @@ def _state(**over) -> RewardInputs:
         last_swing_duration=[[0.7, 0.9, 0.0, 0.0], [0.9, 0.0, 0.0, 0.0]],
         first_contact=[[True, False, False, False], [True, False, False, False]],
         foot_height=[[0.0, 0.0, 0.04, 0.15], [0.0, 0.07, 0.0, 0.10]],
+        last_swing_apex=[[0.06, 0.0, 0.0, 0.0], [0.2, 0.0, 0.0, 0.0]],
         dt=DT,
     )
     fields.update(over)
@@ -83,6 +84,9 @@ EXPECTED_KERNELS = {
     # stands still (free), foot 2 swings at 0.04 m (60 % short) at sqrt(2) m/s, foot 3 at 0.15 m (clear).
     # Env 1: foot 1 at 0.07 m (30 % short) at 5 m/s, foot 3 exactly at the target, feet 0 and 2 still.
     "foot_clearance": [0.5 + 0.36 * np.sqrt(2.0), 0.09 * 5.0],
+    # Env 0 moving: LF touches down after a swing 0.06 m high, 60 % of the 0.10 m target; env 1's
+    # touchdown (0.2 m, above target) is under the zero command: nothing.
+    "swing_height": [0.6, 0.0],
 }
 
 
@@ -90,9 +94,9 @@ def test_terms_are_the_papers_in_table_order():
     assert REWARD_TERMS == tuple(EXPECTED_KERNELS)
     w = RewardWeights()
     assert [getattr(w, t) for t in REWARD_TERMS] == [
-        3.0, 1.5, -5.0, -20.0, -0.5, -0.2, -3e-4, -1e-7, -3.5e-5, -0.12, -0.05, -0.25, 6.0, 0.0]
-    # The last is ours, off by default: the paper's reward has 13 terms.
-    assert REWARD_TERMS[13:] == ("foot_clearance",)
+        3.0, 1.5, -5.0, -20.0, -0.5, -0.2, -3e-4, -1e-7, -3.5e-5, -0.12, -0.05, -0.25, 6.0, 0.0, 0.0]
+    # The last two are ours, off by default: the paper's reward has 13 terms.
+    assert REWARD_TERMS[13:] == ("foot_clearance", "swing_height")
     assert w.termination == -0.2 and w.scale_by_dt is True
 
 
@@ -214,7 +218,8 @@ def test_contact_flicker_is_not_a_swing():
         """Contacts per tick (1 in contact) -> the touchdowns scored and the scored swing times."""
         swing, was, scored, air = 0.0, True, [], []
         for c in pattern:
-            out = swing_bookkeeping(np.array([bool(c)]), np.array([was]), np.array([swing]), dt, min_swing)
+            out = swing_bookkeeping(np.array([bool(c)]), np.array([was]), np.array([swing]), dt, min_swing,
+                                    np.zeros(1))
             if out["first_contact"][0]:
                 scored.append(round(float(out["last_swing_duration"][0]), 6))
             air.append(round(float(out["swing_time"][0]), 6))
@@ -225,7 +230,7 @@ def test_contact_flicker_is_not_a_swing():
     scored, air = run([1, 0, 0, 0, 1])
     assert scored == [0.04] and air == [0, 0, 0, 0.03, 0]  # 3 ticks out of contact: a 0.04 s swing
     # With the filter off every gap is a swing, as before the filter existed.
-    out = swing_bookkeeping(np.array([True]), np.array([False]), np.array([0.01]), dt, 0.0)
+    out = swing_bookkeeping(np.array([True]), np.array([False]), np.array([0.01]), dt, 0.0, np.zeros(1))
     assert out["first_contact"][0] and out["last_swing_duration"][0] == pytest.approx(0.02)
 
 
@@ -246,6 +251,41 @@ def test_foot_clearance_weight_and_target_height():
     for bad in (0.0, 1.0, -0.1, True):
         with pytest.raises(ValueError, match=r"foot_clearance_height: must be a fraction of the nominal height in \(0, 1\)"):
             RewardWeights(foot_clearance_height=bad)
+
+
+def test_swing_height_weight_target_and_cap():
+    # Target 0.5 x 0.40 = 0.20 m: env 0's 0.06 m swing reaches 30 % of it. With three touchdowns, one
+    # above the target (capped at 1), one on a swing whose apex is below the ground (clipped at 0):
+    # 0.3 + 1 + 0.
+    w = RewardWeights(swing_height=3.0, foot_clearance_height=0.5)
+    np.testing.assert_allclose(compute_rewards(_state(), w)["swing_height"], [3.0 * DT * 0.3, 0.0], rtol=1e-12)
+    s = _state(first_contact=[[True, True, True, False], [False] * 4],
+               last_swing_apex=[[0.06, 0.5, -0.01, 0.0], [0.0] * 4])
+    np.testing.assert_allclose(compute_rewards(s, w)["swing_height"], [3.0 * DT * 1.3, 0.0], rtol=1e-12)
+    # No touchdown, nothing; off by default.
+    s = _state(first_contact=[[False] * 4, [False] * 4])
+    assert np.all(compute_rewards(s, w)["swing_height"] == 0.0)
+    assert np.all(compute_rewards(_state())["swing_height"] == 0.0)
+
+
+def test_swing_bookkeeping_keeps_the_apex_of_each_counted_swing():
+    """A foot lifts for 5 ticks (heights at the ticks up to 0.05 m), touches down; then taps for one."""
+    from systems.reward import swing_apex_at_tick, swing_bookkeeping
+
+    heights = [0.0, 0.01, 0.03, 0.05, 0.04, 0.02, 0.0, 0.004, 0.0]
+    contact = [True, False, False, False, False, False, True, False, True]
+    swing, apex, was = np.zeros(1), np.zeros(1), np.array([True])
+    scored = []
+    for h, c in zip(heights, contact):
+        c = np.array([c])
+        out = swing_bookkeeping(c, was, swing, DT, 0.025, apex)
+        if out["first_contact"][0]:
+            scored.append((round(float(out["last_swing_duration"][0]), 6), float(out["last_swing_apex"][0])))
+        # What the tick stores (RewardSystem.DoStorePast / VectorEnv._tick)
+        swing, apex, was = np.where(c, 0.0, swing + DT), swing_apex_at_tick(c, apex, np.array([h])), c
+    # The 5-tick swing is scored (0.06 s, as the air-time term counts it) with its apex; the 1-tick tap
+    # is contact flicker, not scored.
+    assert scored == [(0.06, 0.05)]
 
 
 def test_penalty_scale_multiplies_all_but_the_tracking_terms():

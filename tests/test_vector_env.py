@@ -15,6 +15,7 @@ from models.terrain.base import FlatTerrain
 from models.terrain.factory import FlatConfig, make_terrain
 from systems.contacts import summarize_contacts
 from systems.networks import NetworkConfig, make_networks
+from systems.reward_terms import REWARD_TERMS
 from training.config import EnvConfig, config_to_dict, named_config
 from training.env import EnvSlot, World
 from training.vector_env import VectorEnv
@@ -33,8 +34,9 @@ def _env_config(**changes):
 @pytest.mark.parametrize("robot, kind, variant", [("a1", "flat", "moral_plus"), ("aliengo", "stairs", "ppal")])
 def test_vector_env_reproduces_the_training_loop_diagram(robot, kind, variant):
     env = _env_config()
-    # foot_clearance is off by default; on here, so both sides must agree on the foot heights too.
-    weights = dataclasses.replace(named_config("smoke").rewards, foot_clearance=-5.0)
+    # foot_clearance and swing_height are off by default; on here, so both sides must agree on the foot
+    # heights and swing apexes too.
+    weights = dataclasses.replace(named_config("smoke").rewards, foot_clearance=-5.0, swing_height=6.0)
     networks = make_networks(variant, 3, NetworkConfig(action_std=0.3))
     terrain = FlatTerrain(0.0, 0.9) if kind == "flat" else make_terrain(kind, 0.6, 4)
     world = World(robot, 0, reference_robot(robot), kind, 0, terrain)
@@ -45,7 +47,8 @@ def test_vector_env_reproduces_the_training_loop_diagram(robot, kind, variant):
     vector.build([world])
     vector.reset(0, 77)
     vector.refresh()
-    commands, scans, steps = set(), set(), 0
+    commands, scans, steps, touchdowns = set(), set(), 0, 0
+    swing_height = REWARD_TERMS.index("swing_height")
     for _ in range(300):
         critic, history = slot.observe()
         v_critic, v_history = vector.observe()
@@ -61,10 +64,11 @@ def test_vector_env_reproduces_the_training_loop_diagram(robot, kind, variant):
         assert b.termination_cause[0] == a.termination_cause
         commands.add(tuple(a.command))
         scans.add(float(critic[-1]))
+        touchdowns += a.reward_terms[swing_height] > 0
         if a.terminated or a.timed_out:
             break
-    # The comparison covered command draws and published scans, not just the first tick.
-    assert steps >= 30 and len(commands) >= 3 and len(scans) >= 2
+    # The comparison covered command draws, published scans and scored swings, not just the first tick.
+    assert steps >= 30 and len(commands) >= 3 and len(scans) >= 2 and touchdowns >= 1
 
 
 def test_robots_sharing_a_plant_move_as_they_would_alone():

@@ -1,14 +1,12 @@
 """K training environments stepped together: the controller and the reward in numpy over all of them.
 
-An :class:`training.env.EnvSlot` runs one robot in its own TrainingLoop
-Diagram, whose Python LeafSystems (observation history, estimator, policy,
-heightmap sensor, privileged observation, reward) each cross into Python
-several times per control step: of the 2.5-3 ms a sample cost there, about a
-quarter was Drake's own stepping (benchmarks/README.md). A :class:`VectorEnv` puts its
-K robots, each on its own terrain tile, a few to a discrete MultibodyPlant
-(training/vector_plant.py), and computes what those systems compute for all K
-at once in numpy: one estimator and one actor evaluation per control step,
-one reward evaluation over K rows. Collection is then bound by the physics.
+An :class:`training.env.EnvSlot` runs one robot in its own TrainingLoop Diagram, whose Python
+LeafSystems (observation history, estimator, policy, heightmap sensor, privileged observation,
+reward) each cross into Python several times per control step: of the 2.5-3 ms a sample cost there,
+about a quarter was Drake's own stepping (benchmarks/README.md). A :class:`VectorEnv` puts its K
+robots, each on its own terrain tile, a few to a discrete MultibodyPlant (training/vector_plant.py),
+and computes what those systems compute for all K at once in numpy: one estimator and one actor
+evaluation per control step, one reward evaluation over K rows. Collection is bound by the physics.
 
 It reproduces the TrainingLoop Diagram step for step, including Drake's event
 timing (tests/test_vector_env.py compares the two on the same robot):
@@ -55,7 +53,7 @@ from systems.estimator import EstimatorWeights
 from systems.heightmap_sensor import HeightmapSensorConfig
 from systems.joint_pd_controller import pd_torques
 from systems.policy import ActorWeights
-from systems.reward import swing_bookkeeping
+from systems.reward import swing_apex_at_tick, swing_bookkeeping
 from systems.reward_terms import REWARD_TERMS, RewardInputs, compute_rewards
 from systems.variants import ACTION_SCALE, ACTION_SIZE, HISTORY_LENGTH, PROPRIO_OBS_SIZE
 from systems.variants import variant as lookup_variant
@@ -176,7 +174,7 @@ class VectorEnv:
         self._noise = np.zeros((K, 2), dtype=np.int64)  # [seed, counter] of the action noise
         self._history, self._filled = z(HISTORY_LENGTH - 1, PROPRIO_OBS_SIZE), np.zeros(K, dtype=int)
         self._qd_prev, self._q_des_prev, self._q_des_prev2 = z(NUM_JOINTS), z(NUM_JOINTS), z(NUM_JOINTS)
-        self._contact_prev, self._swing = z(NUM_FEET), z(NUM_FEET)
+        self._contact_prev, self._swing, self._apex = z(NUM_FEET), z(NUM_FEET), z(NUM_FEET)
         self._primed = np.zeros(K, dtype=bool)
         self._command, self._command_stream, self._next_draw = z(3), np.zeros((K, 2), dtype=np.int64), z()
         self._sensor = VectorHeightmapSensor(self.sensor, per_env(scan_grid_for), self._lookup)
@@ -196,7 +194,7 @@ class VectorEnv:
         self._noise[k] = (seed, 0)
         self._history[k], self._filled[k] = 0.0, 0
         self._qd_prev[k] = self._q_des_prev[k] = self._q_des_prev2[k] = 0.0
-        self._contact_prev[k] = self._swing[k] = 0.0
+        self._contact_prev[k] = self._swing[k] = self._apex[k] = 0.0
         self._primed[k] = False
         # VelocityCommandSource: the initialisation draw (index 0), then one every resample_period.
         self._command_stream[k] = (seed, 0)
@@ -265,12 +263,13 @@ class VectorEnv:
         feet_W = p_shank + foot_offset
         feet_B_z = np.einsum("kji,klj->kli", R, feet_W - x[:, None, 4:7])[..., 2] - self._foot_radius[:, None]
         friction = self._lookup("friction", feet_W[..., :2])
+        foot_height = feet_W[..., 2] - self._lookup("height", feet_W[..., :2]) - self._foot_radius[:, None]
         parts = [v_B, o_h, self._q_nominal, self._descriptor, feet_contact.astype(float),
                  friction, feet_B_z, self._k_pd]
         if self.variant.critic_heightmap:
             parts.append(self._sensor.scan)
         return {"x": x, "R": R, "v_B": v_B, "w_B": w_B, "foot_offset": foot_offset, "o_h": o_h, "history": history,
-                "critic": np.concatenate(parts, axis=1), "contact": feet_contact, "feet_W": feet_W}
+                "critic": np.concatenate(parts, axis=1), "contact": feet_contact, "foot_height": foot_height}
 
     def refresh(self) -> None:
         """Recompute the observations at the current state (after resets)."""
@@ -310,6 +309,7 @@ class VectorEnv:
         qd = x[:, 25:37]
         prev_q_des = np.where(primed, self._q_des_prev, self._q_des)
         swing = np.where(contact, 0.0, self._swing + self.dt) * primed
+        self._apex = swing_apex_at_tick(contact, self._apex, obs["foot_height"]) * primed
         self._qd_prev = qd.copy()
         self._q_des_prev2 = prev_q_des
         self._q_des_prev = self._q_des.copy()
@@ -384,17 +384,17 @@ class VectorEnv:
         x, R, contact = obs["x"], obs["R"], obs["contact"]
         q, qd = x[:, 7:19], x[:, 25:37]
         swing = swing_bookkeeping(contact, self._contact_prev > 0.5, self._swing, self.dt,
-                                  self.weights.air_time_min_swing)
+                                  self.weights.air_time_min_swing, self._apex)
         foot_v = (v_shank + np.cross(w_shank, obs["foot_offset"]))[..., :2]  # velocity of each foot centre
         base_height = x[:, 6] - self._lookup("height", x[:, None, 4:6])[:, 0]
-        foot_height = obs["feet_W"][..., 2] - self._lookup("height", obs["feet_W"][..., :2]) - self._foot_radius[:, None]
         inputs = RewardInputs.trusted(
             command=self._command.copy(), base_lin_vel=obs["v_B"], base_ang_vel=obs["w_B"],
             gravity_base=R[:, 2, :], base_height=base_height, nominal_height=self._nominal_height,
             q=q, q_nominal=self._q_nominal, qd=qd, qd_prev=self._qd_prev,
             tau=pd_torques(self._q_des, q, qd, self._kp, self._kd, self._tau_max),
             q_des=self._q_des, q_des_prev=self._q_des_prev, q_des_prev2=self._q_des_prev2,
-            foot_contact=contact, foot_velocity_xy=foot_v, foot_height=foot_height, swing_time=swing["swing_time"],
-            last_swing_duration=swing["last_swing_duration"], first_contact=swing["first_contact"], dt=self.dt)
+            foot_contact=contact, foot_velocity_xy=foot_v, foot_height=obs["foot_height"], swing_time=swing["swing_time"],
+            last_swing_duration=swing["last_swing_duration"], first_contact=swing["first_contact"],
+            last_swing_apex=swing["last_swing_apex"], dt=self.dt)
         terms = compute_rewards(inputs, self.weights)
         return np.stack([terms[name] for name in REWARD_TERMS], axis=1), base_height
