@@ -369,9 +369,8 @@ def compute_rewards(inputs: RewardInputs, weights: RewardWeights | None = None) 
     """Every term, weighted (and times dt when weights.scale_by_dt), as (N,) arrays keyed by REWARD_TERMS."""
     w = RewardWeights() if weights is None else weights
     scale = inputs.dt if w.scale_by_dt else 1.0
-    out = {name: getattr(w, name) * scale * (kernel(inputs, w.foot_clearance_height) if name in _CLEARANCE_TERMS
-                                             else kernel(inputs)) for name, kernel in KERNELS.items()}
-    return out
+    return {name: getattr(w, name) * scale * (kernel(inputs, w.foot_clearance_height) if name in _CLEARANCE_TERMS
+                                              else kernel(inputs)) for name, kernel in KERNELS.items()}
 
 
 TRACKING_TERMS = ("lin_vel", "ang_vel")
