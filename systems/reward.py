@@ -128,6 +128,12 @@ class RewardSystem(LeafSystem):
             value_producer=ValueProducer(allocate=lambda: AbstractValue.Make(np.zeros(NUM_FEET + 1)),
                                          calc=self.CalcContactSummary),
             prerequisites_of_calc={self._contacts_port.ticket()})
+        # The outputs and the update both read the foot heights: once per body-poses change.
+        self._foot_height_cache = self.DeclareCacheEntry(
+            description="each foot's height above the terrain under it (4)",
+            value_producer=ValueProducer(allocate=lambda: AbstractValue.Make(np.zeros(NUM_FEET)),
+                                         calc=self.CalcFootHeights),
+            prerequisites_of_calc={self._poses_port.ticket()})
 
         self.DeclareVectorOutputPort("reward_terms", len(REWARD_TERMS), self.CalcRewardTerms)
         self.DeclareVectorOutputPort("termination", 1, self.CalcTermination)
@@ -159,21 +165,21 @@ class RewardSystem(LeafSystem):
         return {"qd_prev": x[25:37], "q_des_prev": q_des, "q_des_prev2": q_des, "contact_prev": contact,
                 "swing_time": np.zeros(NUM_FEET), "swing_apex": np.zeros(NUM_FEET)}
 
-    def _feet(self, context, velocities: bool = True) -> tuple[np.ndarray, np.ndarray | None]:
-        """Each foot's height (bottom of its sphere above the terrain under its centre, (4,)) and, if
-        asked, the world xy velocity of its centre ((4, 2))."""
+    def CalcFootHeights(self, context, value) -> None:
+        """The bottom of each foot sphere above the terrain under its centre, (4,)."""
         poses = self._poses_port.Eval(context)
-        w, v, r, p = (np.empty((NUM_FEET, 3)) for _ in range(4))
-        for i, b in enumerate(self._indices.shank_body_indices):
-            r[i] = poses[int(b)].rotation().multiply(self._foot_centers[i])
-            p[i] = poses[int(b)].translation() + r[i]  # foot sphere centre, world
-        foot_h = p[:, 2] - self._terrain.height(p[:, :2]) - self._foot_radius
-        if not velocities:
-            return foot_h, None
+        p = np.array([poses[int(b)].multiply(c) for b, c in zip(self._indices.shank_body_indices, self._foot_centers)])
+        value.set_value(p[:, 2] - self._terrain.height(p[:, :2]) - self._foot_radius)
+
+    def _foot_velocities(self, context) -> np.ndarray:
+        """The world xy velocity of each foot sphere's centre, (4, 2)."""
+        poses = self._poses_port.Eval(context)
         twists = self._velocities_port.Eval(context)
+        out = np.empty((NUM_FEET, 2))
         for i, b in enumerate(self._indices.shank_body_indices):
-            w[i], v[i] = twists[int(b)].rotational(), twists[int(b)].translational()
-        return foot_h, (v + np.cross(w, r))[:, :2]
+            r = poses[int(b)].rotation().multiply(self._foot_centers[i])  # shank origin -> foot centre, world
+            out[i] = (twists[int(b)].translational() + np.cross(twists[int(b)].rotational(), r))[:2]
+        return out
 
     def _reward_inputs(self, context) -> RewardInputs:
         x = self._state_port.Eval(context)
@@ -183,7 +189,7 @@ class RewardSystem(LeafSystem):
         in_contact = contact > 0.5
         swing = swing_bookkeeping(in_contact, past["contact_prev"] > 0.5, past["swing_time"], self._dt,
                                   self._weights.air_time_min_swing, past["swing_apex"])
-        foot_h, foot_v = self._feet(context)
+        foot_h, foot_v = self._foot_height_cache.Eval(context), self._foot_velocities(context)
         base_xy = x[4:6].reshape(1, 2)
         one = lambda a: np.asarray(a, float)[None]
         return RewardInputs.trusted(
@@ -219,7 +225,7 @@ class RewardSystem(LeafSystem):
         contact = self._foot_contact(context)
         # The swing clock at this tick, as the outputs computed it for the step that just ended.
         swing = np.where(contact > 0.5, 0.0, past["swing_time"] + self._dt)
-        apex = swing_apex_at_tick(contact > 0.5, past["swing_apex"], self._feet(context, velocities=False)[0])
+        apex = swing_apex_at_tick(contact > 0.5, past["swing_apex"], self._foot_height_cache.Eval(context))
         if context.get_discrete_state(self._primed).GetAtIndex(0) == 0:
             swing = apex = np.zeros(NUM_FEET)
         discrete_state.get_mutable_vector(self._qd_prev).SetFromVector(x[25:37])
