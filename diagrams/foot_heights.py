@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from models.morphology import LEG_NAMES
-from systems.contacts import summarize_contacts
+from systems.contacts import foot_centers_world, foot_contacts, summarize_contacts
 
 THRESHOLDS_M = (0.02, 0.04)
 """Heights whose exceedance fraction the summary reports, m (the stair grid's lowest risers)."""
@@ -34,19 +34,17 @@ class FootHeightRecorder:
         self._poses = diagram.GetOutputPort("body_poses")
         self._contact_results = diagram.GetOutputPort("contact_results")
         self._indices = sim.indices
-        self._bodies = [int(b) for b in sim.indices.shank_body_indices]
-        self._centres = [np.asarray(sim.morphology.foot_sphere_center(leg), float) for leg in LEG_NAMES]
+        self._centres = np.array([sim.morphology.foot_sphere_center(leg) for leg in LEG_NAMES], float)
         self._radius = float(sim.morphology.foot_radius)
         self._terrain = sim.terrain
         self.times, self.heights, self.contacts = [], [], []
 
     def accumulate(self, context) -> None:
-        poses = self._poses.Eval(context)
-        centres = np.array([poses[b].multiply(c) for b, c in zip(self._bodies, self._centres)])
+        centres = foot_centers_world(self._poses.Eval(context), self._indices, self._centres)
         self.times.append(float(context.get_time()))
         self.heights.append(centres[:, 2] - np.asarray(self._terrain.height(centres[:, :2]), float) - self._radius)
-        touching = summarize_contacts(self._contact_results.Eval(context), self._indices).foot_ground
-        self.contacts.append([g in touching for g in self._indices.foot_geometry_by_leg])
+        self.contacts.append(foot_contacts(summarize_contacts(self._contact_results.Eval(context), self._indices),
+                                           self._indices))
 
     def monitor(self, period: float):
         """A ``Simulator.set_monitor`` callback that accumulates at the end of the first simulator step
@@ -88,9 +86,9 @@ def swing_stats(heights: np.ndarray, contacts: np.ndarray, period: float) -> dic
     n = len(heights)
     seconds = n * period
     legs = {"per_second": [], "median_duration": [], "median_apex": [], "max_apex": []}
-    for leg in range(heights.shape[1] if heights.ndim == 2 else len(LEG_NAMES)):
+    for leg in range(heights.shape[1]):
         durations, apexes = [], []
-        air = ~contacts[:, leg] if n else np.zeros(0, bool)
+        air = ~contacts[:, leg]
         # Runs of True in `air`: their starts and (exclusive) ends.
         edges = np.diff(np.concatenate([[0], air.astype(int), [0]]))
         for start, end in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)):

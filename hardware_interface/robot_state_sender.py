@@ -11,7 +11,7 @@ from diagrams.plant_setup import RobotIndices
 from hardware_interface.lcmtypes import robot_state_t
 from hardware_interface.messages import make_robot_state
 from models.morphology import NUM_JOINTS
-from systems.contacts import summarize_contacts
+from systems.contacts import foot_contacts, summarize_contacts
 from systems.proprioception import ROBOT_STATE_SIZE, robot_state_to_proprioception
 
 
@@ -49,8 +49,7 @@ class RobotStateSender(LeafSystem):
     def CalcRobotStateMessage(self, context, output: AbstractValue):
         t = context.get_time()
         proprio = robot_state_to_proprioception(self._state.Eval(context))
-        touching = summarize_contacts(self._contacts.Eval(context), self._indices).foot_ground
-        contacts = [gid in touching for gid in self._indices.foot_geometry_by_leg]
+        contacts = foot_contacts(summarize_contacts(self._contacts.Eval(context), self._indices), self._indices).tolist()
         output.set_value(make_robot_state(int(round(t * 1e6)), int(round(t / self._period)) + 1, proprio[0:4],
                                           proprio[4:7], proprio[7:19], proprio[19:31], self._torques.Eval(context),
                                           contacts))

@@ -1,4 +1,4 @@
-"""Reading the plant's contact results as a locomotion researcher needs them.
+"""Reading the plant's contact results, and where the feet are, as a locomotion researcher needs them.
 
 Contacts are classified by collision geometry, not body: the foot sphere and
 the shank capsule share the shank body, and only the sphere may touch the
@@ -8,6 +8,8 @@ ground. Handles point contact and hydroelastic contact surfaces.
 from __future__ import annotations
 
 from dataclasses import dataclass
+
+import numpy as np
 
 
 @dataclass(frozen=True)
@@ -47,3 +49,14 @@ def summarize_contacts(contact_results, indices) -> ContactSummary:
         else:
             non_foot += 1
     return ContactSummary(frozenset(feet), non_foot, self_pairs)
+
+
+def foot_contacts(summary: ContactSummary, indices) -> np.ndarray:
+    """(4,) bool: each foot (LEG_NAMES order, `indices.foot_geometry_by_leg`) touching the ground."""
+    return np.array([g in summary.foot_ground for g in indices.foot_geometry_by_leg])
+
+
+def foot_centers_world(body_poses, indices, foot_centers: np.ndarray) -> np.ndarray:
+    """(4, 3) foot sphere centres in the world frame, from the plant's body poses and each foot's
+    centre in its shank frame (LEG_NAMES order)."""
+    return np.array([body_poses[int(b)].multiply(c) for b, c in zip(indices.shank_body_indices, foot_centers)])

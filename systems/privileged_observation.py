@@ -25,7 +25,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 
 from models.descriptor import descriptor
 from models.morphology import LEG_NAMES
-from systems.contacts import summarize_contacts
+from systems.contacts import foot_centers_world, foot_contacts, summarize_contacts
 from systems.proprioception import ROBOT_STATE_SIZE, quaternion_to_rotation
 from systems.variants import HEIGHTMAP_SIZE, PROPRIO_OBS_SIZE
 
@@ -67,21 +67,14 @@ class PrivilegedObservation(LeafSystem):
         size = 3 + PROPRIO_OBS_SIZE + 12 + 17 + 4 + 4 + 4 + 24 + (HEIGHTMAP_SIZE if include_heightmap else 0)
         self.DeclareVectorOutputPort("critic_observation", size, self.CalcCriticObservation)
 
-    def foot_centers_world(self, body_poses) -> np.ndarray:
-        """Foot sphere centres in the world frame (4, 3)."""
-        out = np.empty((4, 3))
-        for i, b in enumerate(self._indices.shank_body_indices):
-            out[i] = body_poses[int(b)].multiply(self._foot_centers[i])
-        return out
-
     def CalcCriticObservation(self, context, output: BasicVector):
         x = self.GetInputPort("robot_state").Eval(context)
         R_WB = quaternion_to_rotation(x[0:4])
         v_B = R_WB.T @ x[22:25]
-        feet_W = self.foot_centers_world(self.GetInputPort("body_poses").Eval(context))
+        feet_W = foot_centers_world(self.GetInputPort("body_poses").Eval(context), self._indices, self._foot_centers)
         feet_B_z = (R_WB.T @ (feet_W - x[4:7]).T)[2] - self._foot_radius
         summary = summarize_contacts(self.GetInputPort("contact_results").Eval(context), self._indices)
-        contacts = np.array([float(g in summary.foot_ground) for g in self._indices.foot_geometry_by_leg])
+        contacts = foot_contacts(summary, self._indices).astype(float)
         friction = self._terrain.friction(feet_W[:, :2])
         parts = [v_B, self.GetInputPort("observation").Eval(context), self._static["nominal_q"], self._static["o_m"],
                  contacts, friction, feet_B_z, self._static["k_pd"]]

@@ -11,7 +11,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from models.kinematics import nominal_standing_height
 from models.morphology import LEG_NAMES, NUM_JOINTS
-from systems.contacts import summarize_contacts
+from systems.contacts import foot_centers_world, foot_contacts, summarize_contacts
 from systems.proprioception import ROBOT_STATE_SIZE, quaternion_to_rotation
 from systems.reward_terms import REWARD_TERMS, RewardInputs, RewardWeights, compute_rewards
 
@@ -146,8 +146,8 @@ class RewardSystem(LeafSystem):
     # --- helpers ------------------------------------------------------------------------------
     def CalcContactSummary(self, context, value) -> None:
         summary = summarize_contacts(self._contacts_port.Eval(context), self._indices)
-        feet = [float(g in summary.foot_ground) for g in self._indices.foot_geometry_by_leg]
-        value.set_value(np.array(feet + [float(bool(summary.non_foot_ground) or bool(summary.self_collision))]))
+        feet = foot_contacts(summary, self._indices).astype(float)
+        value.set_value(np.append(feet, float(bool(summary.non_foot_ground) or bool(summary.self_collision))))
 
     def _foot_contact(self, context) -> np.ndarray:
         return self._contacts_cache.Eval(context)[:NUM_FEET]
@@ -168,7 +168,7 @@ class RewardSystem(LeafSystem):
     def CalcFootHeights(self, context, value) -> None:
         """The bottom of each foot sphere above the terrain under its centre, (4,)."""
         poses = self._poses_port.Eval(context)
-        p = np.array([poses[int(b)].multiply(c) for b, c in zip(self._indices.shank_body_indices, self._foot_centers)])
+        p = foot_centers_world(poses, self._indices, self._foot_centers)
         value.set_value(p[:, 2] - self._terrain.height(p[:, :2]) - self._foot_radius)
 
     def _foot_velocities(self, context) -> np.ndarray:

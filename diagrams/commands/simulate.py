@@ -152,10 +152,6 @@ def run(args) -> int:
         tracking = TrackingRecorder(root)
     feet = FootHeightRecorder(root, sim)
 
-    def on_check(ctx):
-        if tracking is not None:
-            tracking.accumulate(ctx)
-
     simulator = Simulator(root, context)
     # The feet every control period (a 10 ms tap is a swing too), from a monitor: extra AdvanceTo
     # stops would move the simulator's steps and with them, chaotically, every number it reports.
@@ -163,7 +159,8 @@ def run(args) -> int:
     if meshcat is not None and args.html:
         sim.meshcat_visualizer.StartRecording()
     simulator.Initialize()
-    stats = run_monitored(sim, simulator, seconds, stop_on_failure=False, on_check=on_check)
+    stats = run_monitored(sim, simulator, seconds, stop_on_failure=False,
+                          on_check=tracking.accumulate if tracking else None)
     if meshcat is not None and args.html:
         sim.meshcat_visualizer.StopRecording()
         sim.meshcat_visualizer.PublishRecording()
