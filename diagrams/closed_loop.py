@@ -64,7 +64,8 @@ class ClosedLoop:
 def make_closed_loop(morphology, networks, variant_name: str, terrain=None, config: SimulationConfig | None = None,
                      command_ranges: CommandRanges | None = None, sensor_config: HeightmapSensorConfig | None = None,
                      stochastic: bool = False, seed: int = 0, meshcat=None, joint_controller: str = "plant_pd",
-                     actuator_net_probability: float = 1.0, command_schedule=None) -> ClosedLoop:
+                     actuator_net_probability: float = 1.0, command_schedule=None,
+                     noise_correlation: float = 0.0) -> ClosedLoop:
     """The closed loop of the module docstring. Commands come from a seeded VelocityCommandSource
     over `command_ranges`, or, given `command_schedule` (diagrams/command_schedule.py), follow that
     script (then `command_ranges` must be None)."""
@@ -87,7 +88,7 @@ def make_closed_loop(morphology, networks, variant_name: str, terrain=None, conf
         "heightmap_sensor", HeightmapSensor(sim.terrain, scan_grid_for(morphology), sensor_config))
     controller = builder.AddNamedSystem(
         "controller", make_controller(networks, variant_name, morphology.nominal_q, config.control_period,
-                                      stochastic, seed))
+                                      stochastic, seed, noise_correlation))
     critic = builder.AddNamedSystem(
         "privileged_observation", PrivilegedObservation(morphology, sim.terrain, sim.indices, v.critic_heightmap))
 

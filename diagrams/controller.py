@@ -28,14 +28,16 @@ from systems.variants import variant as get_variant
 
 
 def make_controller(networks, variant_name: str, nominal_q, control_period: float = 0.01,
-                    stochastic: bool = False, seed: int = 0):
-    """The controller Diagram of `variant_name` with `networks` (systems.networks.ControllerNetworks)."""
+                    stochastic: bool = False, seed: int = 0, noise_correlation: float = 0.0):
+    """The controller Diagram of `variant_name` with `networks` (systems.networks.ControllerNetworks);
+    `stochastic`, `seed` and `noise_correlation` are the Policy's (systems/policy.py)."""
     v = get_variant(variant_name)
     builder = DiagramBuilder()
     history = builder.AddNamedSystem("observation_history", ObservationHistory(nominal_q, control_period))
     estimator = builder.AddNamedSystem("estimator", Estimator(networks))
     policy = builder.AddNamedSystem(
-        "policy", Policy(networks, variant_name, nominal_q, control_period, stochastic=stochastic, seed=seed))
+        "policy", Policy(networks, variant_name, nominal_q, control_period, stochastic=stochastic, seed=seed,
+                         noise_correlation=noise_correlation))
     builder.Connect(history.GetOutputPort("observation_history"), estimator.GetInputPort("observation_history"))
     builder.Connect(history.GetOutputPort("observation"), policy.GetInputPort("observation"))
     builder.Connect(estimator.GetOutputPort("velocity_estimate"), policy.GetInputPort("velocity_estimate"))

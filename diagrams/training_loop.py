@@ -53,9 +53,10 @@ class TrainingLoop:
 
 def make_training_loop(morphology, networks, variant_name: str, terrain=None, config=None, command_ranges=None,
                        sensor_config=None, reward_weights: RewardWeights | None = None, seed: int = 0,
-                       joint_controller: str = "plant_pd") -> TrainingLoop:
+                       joint_controller: str = "plant_pd", noise_correlation: float = 0.0) -> TrainingLoop:
     loop = make_closed_loop(morphology, networks, variant_name, terrain, config, command_ranges, sensor_config,
-                            stochastic=True, seed=seed, joint_controller=joint_controller)
+                            stochastic=True, seed=seed, joint_controller=joint_controller,
+                            noise_correlation=noise_correlation)
     builder = DiagramBuilder()
     builder.AddNamedSystem("closed_loop", loop.diagram)
     control_period = loop.sim.config.control_period

@@ -23,6 +23,31 @@ from systems.variants import variant as lookup_variant
 _MAX_EXACT_INTEGER = 2**53  # the seed and counter live in float64 state: integers stay exact below this
 
 
+def check_noise_correlation(rho, field: str = "noise_correlation") -> float:
+    """`rho` as a float in [0, 1), or a ValueError naming `field`."""
+    if isinstance(rho, bool) or not isinstance(rho, (int, float)) or not (0 <= rho < 1):
+        raise ValueError(f"{field}: must be a number in [0, 1) (0 = white noise), got {rho!r}")
+    return float(rho)
+
+
+def correlated_noise(white: np.ndarray, previous: np.ndarray, counter, rho: float) -> np.ndarray:
+    """The exploration noise of one control update: eps_t = rho eps_{t-1} + sqrt(1 - rho^2) xi_t.
+
+    A first-order autoregressive (Ornstein-Uhlenbeck) process in the normalised action, each sample
+    N(0, 1) like the white noise ``white`` = xi_t it is built from, with correlation rho**k between
+    updates k apart (correlation time -dt / ln rho: 95 ms at rho 0.9 and 100 Hz). The first update of an
+    episode (``counter`` 0) draws from the stationary law, eps_0 = xi_0. rho = 0 returns ``white``
+    itself, so white-noise rollouts are unchanged bit for bit. Works on one (A,) sample or on (N, A)
+    rows with an (N,) ``counter``.
+    """
+    if rho == 0.0:
+        return white
+    fresh = np.asarray(counter) == 0
+    if np.ndim(white) == 2:
+        fresh = fresh[:, None]
+    return np.where(fresh, white, rho * previous + np.sqrt(1.0 - rho * rho) * white)
+
+
 def actor_observation_layout(variant_name: str) -> dict[str, slice]:
     """Where each part of o^a sits, in order: v*, o^h, q^n, [Hn (ppal only)], o_m*."""
     sizes = [("velocity_estimate", VELOCITY_SIZE), ("observation", PROPRIO_OBS_SIZE), ("nominal_q", NUM_JOINTS)]
@@ -47,13 +72,17 @@ class Policy(LeafSystem):
     controller does. Initial state: q_des = q^n, a = 0, o^a = 0.
 
     Deterministic mode (evaluation, deployment) executes the actor mean.
-    Stochastic mode (rollouts) executes a = mean + std * eps, where eps is drawn
-    from ``numpy.random.default_rng([seed, counter])``: the seed and an update
+    Stochastic mode (rollouts) executes a = mean + std * eps, where eps is built
+    from xi ~ ``numpy.random.default_rng([seed, counter])``: the seed and an update
     counter are a discrete state group, so the noise is a pure function of the
     Context, a fresh or reset Context replays the same actions, and
     :meth:`set_seed` gives each episode its own stream. (SeedSequence hashing of
     [seed, counter] gives independent streams for neighbouring counters; it costs
-    about 9 us per update.) The counter advances in both modes.
+    about 9 us per update.) The counter advances in both modes. With
+    ``noise_correlation`` 0 (rsl_rl's white Gaussian noise) eps = xi; with rho in
+    (0, 1) eps follows :func:`correlated_noise`, whose previous sample is a
+    discrete state group too, so exploration perturbs the gait for tens of
+    milliseconds at a time instead of one control period.
 
     The weights are a numeric parameter of the Context (an abstract parameter
     holding a numpy copy of the normaliser, MLP and action std), initialised
@@ -85,7 +114,7 @@ class Policy(LeafSystem):
     """
 
     def __init__(self, networks: ControllerNetworks, variant: str | Variant, nominal_q, control_period: float = 0.01,
-                 stochastic: bool = False, seed: int = 0):
+                 stochastic: bool = False, seed: int = 0, noise_correlation: float = 0.0):
         super().__init__()
         self._variant = variant if isinstance(variant, Variant) else lookup_variant(variant)
         if networks.variant_name != self._variant.name:
@@ -99,6 +128,7 @@ class Policy(LeafSystem):
             raise ValueError(f"control_period must be > 0, got {control_period}")
         _check_seed(seed)
         self._stochastic = bool(stochastic)
+        self._rho = check_noise_correlation(noise_correlation)
         obs_size = self._variant.actor_obs_size
         self._weights_index = self.DeclareAbstractParameter(AbstractValue.Make(ActorWeights.from_networks(networks)))
 
@@ -112,6 +142,10 @@ class Policy(LeafSystem):
         self._action_index = self.DeclareDiscreteState(ACTION_SIZE)
         self._observation_index = self.DeclareDiscreteState(obs_size)
         self._rng_index = self.DeclareDiscreteState(np.array([float(seed), 0.0]))  # [seed, counter]
+        # eps of the last update, only where the noise has a memory: a deterministic or white-noise
+        # Policy keeps the state it always had (what the analysis and the deployment see).
+        self._noise_index = (self.DeclareDiscreteState(ACTION_SIZE) if self._stochastic and self._rho > 0
+                             else None)
         self.DeclarePeriodicDiscreteUpdateEvent(control_period, 0.0, self.DoPolicyUpdate)
 
         self.DeclareStateOutputPort("joint_position_command", self._q_des_index)
@@ -122,6 +156,11 @@ class Policy(LeafSystem):
     def stochastic(self) -> bool:
         return self._stochastic
 
+    @property
+    def noise_correlation(self) -> float:
+        """rho of the exploration noise (0: white)."""
+        return self._rho
+
     def SetWeights(self, context, networks: ControllerNetworks) -> None:
         """Load the actor weights, normaliser and std of `networks` into `context`."""
         if networks.variant_name != self._variant.name:
@@ -129,13 +168,15 @@ class Policy(LeafSystem):
                              f"{self._variant.name!r}")
         context.get_mutable_abstract_parameter(self._weights_index).set_value(ActorWeights.from_networks(networks))
 
-    def GetWeights(self, context) -> "ActorWeights":
+    def GetWeights(self, context) -> ActorWeights:
         return context.get_abstract_parameter(self._weights_index).get_value()
 
     def set_seed(self, context, seed: int) -> None:
         """Start a new noise stream in `context`: seed `seed`, counter 0."""
         _check_seed(seed)
         context.SetDiscreteState(self._rng_index, np.array([float(seed), 0.0]))
+        if self._noise_index is not None:
+            context.SetDiscreteState(self._noise_index, np.zeros(ACTION_SIZE))
 
     def ActorObservation(self, context) -> np.ndarray:
         """o^a from the inputs now (what the next update would use)."""
@@ -151,7 +192,12 @@ class Policy(LeafSystem):
         action = weights.mlp(weights.normalize(observation)).astype(np.float64)
         seed, counter = (int(x) for x in context.get_discrete_state(self._rng_index).value())
         if self._stochastic:
-            action = action + weights.std * np.random.default_rng([seed, counter]).standard_normal(ACTION_SIZE)
+            eps = np.random.default_rng([seed, counter]).standard_normal(ACTION_SIZE)
+            if self._noise_index is not None:
+                previous = context.get_discrete_state(self._noise_index).value()
+                eps = correlated_noise(eps, previous, counter, self._rho)
+                discrete_state.get_mutable_vector(self._noise_index).SetFromVector(eps)
+            action = action + weights.std * eps
         discrete_state.get_mutable_vector(self._q_des_index).SetFromVector(
             self._nominal_q + ACTION_SCALE * action)
         discrete_state.get_mutable_vector(self._action_index).SetFromVector(action)
@@ -167,7 +213,7 @@ class ActorWeights:
         self.normalize, self.mlp, self.std = normalize, mlp, std
 
     @classmethod
-    def from_networks(cls, networks: ControllerNetworks) -> "ActorWeights":
+    def from_networks(cls, networks: ControllerNetworks) -> ActorWeights:
         return cls(NumpyNormalizer.from_torch(networks.actor_normalizer),
                    NumpyMLP.from_torch(networks.actor.mlp, INFERENCE_DTYPE),
                    networks.actor.noise_std().detach().cpu().numpy().astype(float))

@@ -8,7 +8,7 @@ from pydrake.systems.analysis import Simulator
 from models.reference_robots import reference_robot
 from systems.estimator import Estimator
 from systems.networks import NetworkConfig, make_networks
-from systems.policy import Policy, actor_observation_layout
+from systems.policy import Policy, actor_observation_layout, correlated_noise
 
 NOMINAL_Q = np.array(reference_robot("a1").nominal_q)
 
@@ -189,6 +189,56 @@ def test_stochastic_actions_differ_across_seeds():
     _fix_random_inputs(system, context)
     system.set_seed(context, 1)
     np.testing.assert_array_equal(_rollout_actions(system, context, steps=2), actions[1])
+
+
+def test_correlated_noise_is_an_ar1_process_from_the_same_white_noise():
+    white = np.random.default_rng(0).standard_normal((4, 12))
+    previous = np.random.default_rng(1).standard_normal((4, 12))
+    assert correlated_noise(white, previous, np.array([0, 1, 2, 3]), 0.0) is white  # rho 0: bit for bit
+    eps = correlated_noise(white, previous, np.array([0, 1, 0, 5]), 0.8)
+    np.testing.assert_array_equal(eps[[0, 2]], white[[0, 2]])  # an episode's first update: stationary draw
+    np.testing.assert_allclose(eps[[1, 3]], 0.8 * previous[[1, 3]] + 0.6 * white[[1, 3]])
+    np.testing.assert_allclose(correlated_noise(white[1], previous[1], 7, 0.8), eps[1])
+
+
+def test_correlated_action_noise_keeps_its_std_and_correlates_consecutive_updates():
+    networks = _trained_like("moral", seed=0, action_std=0.5)
+    steps = 3000
+    actions = {}
+    for rho in (0.0, 0.9):
+        system = Policy(networks, "moral", NOMINAL_Q, stochastic=True, seed=4, noise_correlation=rho)
+        context = system.CreateDefaultContext()
+        inputs = _fix_random_inputs(system, context, seed=1)
+        actions[rho] = _rollout_actions(system, context, steps=steps)
+    observation = np.concatenate([inputs["velocity_estimate"], inputs["observation"], NOMINAL_Q,
+                                  inputs["morphology_estimate"]])
+    mean = _torch_actor_mean(networks, observation)
+    for rho, a in actions.items():
+        eps = (a - mean) / 0.5  # constant inputs: the mean is constant, what is left is the noise
+        lag1 = np.mean([np.corrcoef(eps[:-1, j], eps[1:, j])[0, 1] for j in range(12)])
+        assert lag1 == pytest.approx(rho, abs=0.05), rho
+        assert eps.std() == pytest.approx(1.0, abs=0.1 if rho else 0.03), rho  # 3000 updates, tau 10
+    # The same white noise underneath: the first update is identical, the rest is the AR(1) filter of it.
+    np.testing.assert_allclose(actions[0.9][0], actions[0.0][0], atol=1e-6)
+    white = (actions[0.0] - mean) / 0.5
+    filtered = [white[0]]
+    for w in white[1:]:
+        filtered.append(0.9 * filtered[-1] + np.sqrt(1 - 0.81) * w)
+    np.testing.assert_allclose((actions[0.9] - mean) / 0.5, filtered, atol=1e-4)
+    # A reset Context starts the process afresh (its first update ignores the last one's noise).
+    system = Policy(networks, "moral", NOMINAL_Q, stochastic=True, seed=4, noise_correlation=0.9)
+    context = system.CreateDefaultContext()
+    _fix_random_inputs(system, context, seed=1)
+    _rollout_actions(system, context, steps=5)
+    system.set_seed(context, 4)
+    context.SetTime(0.0)
+    np.testing.assert_allclose(_rollout_actions(system, context, steps=5), actions[0.9][:5], atol=1e-12)
+
+
+@pytest.mark.parametrize("rho", [-0.1, 1.0, 1.5, True, "0.5"])
+def test_noise_correlation_outside_its_range_is_rejected(rho):
+    with pytest.raises(ValueError, match=r"noise_correlation: must be a number in \[0, 1\)"):
+        Policy(make_networks("moral", 0), "moral", NOMINAL_Q, stochastic=True, noise_correlation=rho)
 
 
 def test_policy_is_a_zero_order_hold_at_the_control_period():

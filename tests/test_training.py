@@ -90,6 +90,9 @@ def test_config_yaml_round_trip_and_errors_name_the_field(tmp_path):
         named_config("nope")
     with pytest.raises(ValueError, match="runner.backend"):
         validate(dataclasses.replace(c, runner=dataclasses.replace(c.runner, backend="slurm")))
+    path.write_text("runner:\n  action_noise_correlation: 1.0\n")
+    with pytest.raises(ValueError, match=r"runner.action_noise_correlation: must be a number in \[0, 1\)"):
+        load_config(path)
 
 
 # --- the RewardSystem on a real plant -------------------------------------------------------------

@@ -31,8 +31,8 @@ def _env_config(**changes):
     return dataclasses.replace(env, episode_length_s=3.0, commands=commands, **changes)
 
 
-@pytest.mark.parametrize("robot, kind, variant", [("a1", "flat", "moral_plus"), ("aliengo", "stairs", "ppal")])
-def test_vector_env_reproduces_the_training_loop_diagram(robot, kind, variant):
+@pytest.mark.parametrize("robot, kind, variant, rho", [("a1", "flat", "moral_plus", 0.0), ("aliengo", "stairs", "ppal", 0.9)])
+def test_vector_env_reproduces_the_training_loop_diagram(robot, kind, variant, rho):
     env = _env_config()
     # foot_clearance and swing_height are off by default; on here, so both sides must agree on the foot
     # heights and swing apexes too.
@@ -40,10 +40,11 @@ def test_vector_env_reproduces_the_training_loop_diagram(robot, kind, variant):
     networks = make_networks(variant, 3, NetworkConfig(action_std=0.3))
     terrain = FlatTerrain(0.0, 0.9) if kind == "flat" else make_terrain(kind, 0.6, 4)
     world = World(robot, 0, reference_robot(robot), kind, 0, terrain)
-    slot = EnvSlot(env, weights, networks, variant)
+    # rho: the action noise's correlation (runner.action_noise_correlation), white on the first case.
+    slot = EnvSlot(env, weights, networks, variant, noise_correlation=rho)
     slot.build(world, seed=1)
     slot.reset(77)
-    vector = VectorEnv(env, weights, networks, variant, 1)
+    vector = VectorEnv(env, weights, networks, variant, 1, noise_correlation=rho)
     vector.build([world])
     vector.reset(0, 77)
     vector.refresh()
@@ -170,6 +171,19 @@ def test_vector_worker_returns_what_the_slot_worker_returns():
     for name in ("actor", "critic", "actions", "rewards", "dones"):
         assert np.array_equal(getattr(a, name), getattr(b, name)), name
     assert np.std(a.actions) > 0.1
+
+
+def test_both_workers_take_the_noise_correlation_from_the_runner_config():
+    config = _tiny_config()
+    config = dataclasses.replace(config, runner=dataclasses.replace(config.runner, action_noise_correlation=0.75))
+    vector = VectorRolloutWorker(WorkerSpec(config_to_dict(config), index=0, num_envs=1, seed=3))
+    assert vector.env.noise_correlation == 0.75
+    slots = RolloutWorker(WorkerSpec(config_to_dict(dataclasses.replace(config, env=dataclasses.replace(
+        config.env, vectorized=False))), index=0, num_envs=1, seed=3))
+    assert slots.slots[0].noise_correlation == 0.75
+    slots.slots[0].build(World("a1", 0, reference_robot("a1"), "flat", 0, FlatTerrain(0.0, 0.9)), seed=1)
+    policy = slots.slots[0].loop.closed_loop.controller.GetSubsystemByName("policy")
+    assert policy.noise_correlation == 0.75
 
 
 def test_vectorized_needs_the_plant_pd_and_point_contact():

@@ -18,6 +18,7 @@ from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 from diagrams.simulation import SimulationConfig
 from models.reference_robots import REFERENCE_ROBOTS, TRAINING_ROBOTS
 from models.terrain.factory import TERRAIN_KINDS
+from systems.policy import check_noise_correlation
 from systems.reward_terms import RewardWeights
 from systems.variants import VARIANTS
 from systems.velocity_command_source import CommandRanges
@@ -126,6 +127,12 @@ class RunnerConfig:
     """Fixed std of the Gaussian action (the paper: fixed; rsl_rl's init_noise_std 1.0)."""
     learn_action_std: bool = False
     """Train the action std instead of keeping it fixed."""
+    action_noise_correlation: float = 0.0
+    """Correlation rho in [0, 1) of the rollouts' action noise between consecutive control updates (ours):
+    0 is rsl_rl's white Gaussian noise; above it the noise is a first-order autoregressive process of
+    the same std (systems/policy.py:correlated_noise), correlation time -dt / ln rho (95 ms at 0.9 and
+    100 Hz), so exploration tries whole leg motions instead of one-period jitter. PPO still scores
+    each action by its per-step Gaussian likelihood (as colored-noise and gSDE exploration do)."""
     worker_timeout_s: float = 900.0
     """A worker that does not answer an iteration within this time is replaced."""
     max_worker_restarts: int = 20
@@ -170,6 +177,7 @@ class RunnerConfig:
             raise ValueError(f"runner.backend: must be one of {BACKENDS}, got {self.backend!r}")
         if not (math.isfinite(self.action_std) and 0 < self.action_std <= 5):
             raise ValueError(f"runner.action_std: must be in (0, 5], got {self.action_std!r}")
+        check_noise_correlation(self.action_noise_correlation, "runner.action_noise_correlation")
         if self.init_widen_actor and not self.init_checkpoint:
             raise ValueError("runner.init_widen_actor: needs runner.init_checkpoint (the blind checkpoint to widen)")
         if not self.worker_timeout_s > 0:

@@ -85,8 +85,9 @@ def termination_cause(summary: ContactSummary) -> str:
 
 
 class EnvSlot:
-    def __init__(self, env_config, reward_weights, networks, variant: str):
+    def __init__(self, env_config, reward_weights, networks, variant: str, noise_correlation: float = 0.0):
         self.config = env_config
+        self.noise_correlation = noise_correlation
         self.reward_weights = reward_weights
         self.networks = networks
         self.variant = variant
@@ -111,7 +112,8 @@ class EnvSlot:
         self.world = world
         self.loop = make_training_loop(world.morphology, self.networks, self.variant, world.terrain,
                                        self.config.simulation, self.config.commands, reward_weights=self.reward_weights,
-                                       seed=seed, joint_controller=self.config.joint_controller)
+                                       seed=seed, joint_controller=self.config.joint_controller,
+                                       noise_correlation=self.noise_correlation)
         self.simulator = Simulator(self.loop.diagram)
         d = self.loop.diagram
         self._ports = {name: d.GetOutputPort(name) for name in (

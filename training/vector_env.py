@@ -21,7 +21,7 @@ timing (tests/test_vector_env.py compares the two on the same robot):
   termination flag are evaluated, and so are the observations (o^v, o^H) the
   next action is taken from.
 - Per-episode streams are the LeafSystems' own: action noise from
-  ``default_rng([seed, counter])``, commands ``draw_command(ranges, seed, k)``,
+  ``default_rng([seed, counter])`` through ``correlated_noise``, commands ``draw_command(ranges, seed, k)``,
   scan noise ``default_rng([seed, 1, capture])`` and the sensor's per-episode
   latency and noise scale from ``default_rng([seed, 0])``.
 
@@ -52,7 +52,7 @@ from models.morphology import LEG_NAMES
 from systems.estimator import EstimatorWeights
 from systems.heightmap_sensor import HeightmapSensorConfig
 from systems.joint_pd_controller import pd_torques
-from systems.policy import ActorWeights
+from systems.policy import ActorWeights, check_noise_correlation, correlated_noise
 from systems.reward import swing_apex_at_tick, swing_bookkeeping
 from systems.reward_terms import REWARD_TERMS, RewardInputs, compute_rewards
 from systems.variants import ACTION_SCALE, ACTION_SIZE, HISTORY_LENGTH, PROPRIO_OBS_SIZE
@@ -103,7 +103,8 @@ class VectorEnv:
     """K environments, one plant. ``build(worlds)``, ``reset(k, seed)``, ``refresh()``, ``step()``."""
 
     def __init__(self, env_config, reward_weights, networks, variant: str, num_envs: int,
-                 sensor_config: HeightmapSensorConfig | None = None, robots_per_plant: int = DEFAULT_ROBOTS_PER_PLANT):
+                 sensor_config: HeightmapSensorConfig | None = None, robots_per_plant: int = DEFAULT_ROBOTS_PER_PLANT,
+                 noise_correlation: float = 0.0):
         sim = env_config.simulation
         if env_config.joint_controller != "plant_pd":
             raise ValueError(f"env.joint_controller: the vectorised environment runs the plant PD only "
@@ -116,18 +117,16 @@ class VectorEnv:
         if not (isinstance(robots_per_plant, int) and robots_per_plant >= 1):
             raise ValueError(f"robots_per_plant: must be an integer >= 1, got {robots_per_plant!r}")
         self.robots_per_plant = robots_per_plant
-        self.config = env_config
-        self.weights = reward_weights
+        self.noise_correlation = check_noise_correlation(noise_correlation)
+        self.config, self.weights, self.num_envs = env_config, reward_weights, num_envs
         self.variant = lookup_variant(variant)
-        self.num_envs = num_envs
         self.dt = sim.control_period
         self.substeps = round(sim.control_period / sim.time_step)
         self.max_episode_steps = round(env_config.episode_length_s / self.dt)
         self.rebuild_period_s = max(env_config.rebuild_period_s, env_config.episode_length_s)
         self.sensor = HeightmapSensorConfig() if sensor_config is None else sensor_config
         self.worlds: list = []
-        self.builds = 0
-        self.failures = 0
+        self.builds = self.failures = 0
         self.seconds_since_build = math.inf
         self.set_weights(networks)
 
@@ -172,6 +171,7 @@ class VectorEnv:
         z = lambda *shape: np.zeros((K, *shape))
         self._q_des, self._action, self._actor_obs = z(NUM_JOINTS), z(ACTION_SIZE), z(self.variant.actor_obs_size)
         self._noise = np.zeros((K, 2), dtype=np.int64)  # [seed, counter] of the action noise
+        self._eps = z(ACTION_SIZE)  # the noise of the last update (the Policy's eps state)
         self._history, self._filled = z(HISTORY_LENGTH - 1, PROPRIO_OBS_SIZE), np.zeros(K, dtype=int)
         self._qd_prev, self._q_des_prev, self._q_des_prev2 = z(NUM_JOINTS), z(NUM_JOINTS), z(NUM_JOINTS)
         self._contact_prev, self._swing, self._apex = z(NUM_FEET), z(NUM_FEET), z(NUM_FEET)
@@ -192,6 +192,7 @@ class VectorEnv:
         self._groups[g].place(i, self._spawn[k])
         self._q_des[k], self._action[k], self._actor_obs[k] = self._q_nominal[k], 0.0, 0.0
         self._noise[k] = (seed, 0)
+        self._eps[k] = 0.0
         self._history[k], self._filled[k] = 0.0, 0
         self._qd_prev[k] = self._q_des_prev[k] = self._q_des_prev2[k] = 0.0
         self._contact_prev[k] = self._swing[k] = self._apex[k] = 0.0
@@ -293,8 +294,9 @@ class VectorEnv:
         parts.append(estimate[:, 3:])
         actor_obs = np.concatenate(parts, axis=1)
         action = a.mlp(a.normalize(actor_obs)).astype(np.float64)
-        noise = np.array([np.random.default_rng([int(s), int(c)]).standard_normal(ACTION_SIZE) for s, c in self._noise])
-        return actor_obs, action + a.std * noise
+        white = np.array([np.random.default_rng([int(s), int(c)]).standard_normal(ACTION_SIZE) for s, c in self._noise])
+        self._eps = correlated_noise(white, self._eps, self._noise[:, 1], self.noise_correlation)
+        return actor_obs, action + a.std * self._eps
 
     def _tick(self, obs: dict, local_time: np.ndarray) -> None:
         """Every periodic update at tick t but the policy's, from the pre-tick values (Drake's

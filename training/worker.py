@@ -183,7 +183,8 @@ class RolloutWorker:
         self.variant = self.config.env.variant
         self.networks = make_networks(self.variant, 0, NetworkConfig(action_std=runner.action_std,
                                                                      learn_action_std=runner.learn_action_std))
-        self.slots = [EnvSlot(self.config.env, self.config.rewards, self.networks, self.variant)
+        self.slots = [EnvSlot(self.config.env, self.config.rewards, self.networks, self.variant,
+                              runner.action_noise_correlation)
                       for _ in range(spec.num_envs)]
         self._kinds, self._kind_p = terrain_lottery(self.config.env.terrain_kinds)
         self._next_obs: list = [None] * spec.num_envs
