@@ -11,6 +11,12 @@ a stride from a tap: a trot swings each foot 2-3 times a second for 0.15-0.3 s, 
 hops its feet 10-20 ms at a time, a centimetre high, has learnt to move without stepping. Sample at
 the control period (``ppal simulate`` does, through :meth:`FootHeightRecorder.monitor`) or the
 shortest swings fall between samples.
+
+Where the diagram exports the controller's ``joint_position_command``, the recorder keeps the joint
+targets too, and :func:`target_stats` says what drives the feet: how fast the targets change from
+one control update to the next and at what frequency each leg's targets move. A stride moves them at
+the gait frequency (a few Hz); every MorAL_blind we trained vibrates them at 16-20 Hz, with nearly all
+of their power above :data:`HIGH_FREQUENCY_HZ` (docs/training.md, "What we learned").
 """
 
 from __future__ import annotations
@@ -25,6 +31,9 @@ from systems.contacts import foot_centers_world, foot_contacts, summarize_contac
 THRESHOLDS_M = (0.02, 0.04)
 """Heights whose exceedance fraction the summary reports, m (the stair grid's lowest risers)."""
 
+HIGH_FREQUENCY_HZ = 8.0
+"""Above this a joint target's motion is vibration, not gait: trots and bounds cycle at 1.5-5 Hz."""
+
 
 class FootHeightRecorder:
     """Records (t, the four foot heights and ground contacts, LEG_NAMES order) at every call of
@@ -37,7 +46,9 @@ class FootHeightRecorder:
         self._centres = np.array([sim.morphology.foot_sphere_center(leg) for leg in LEG_NAMES], float)
         self._radius = float(sim.morphology.foot_radius)
         self._terrain = sim.terrain
-        self.times, self.heights, self.contacts = [], [], []
+        self._targets = (diagram.GetOutputPort("joint_position_command")
+                         if diagram.HasOutputPort("joint_position_command") else None)
+        self.times, self.heights, self.contacts, self.targets = [], [], [], []
 
     def accumulate(self, context) -> None:
         centres = foot_centers_world(self._poses.Eval(context), self._indices, self._centres)
@@ -45,6 +56,8 @@ class FootHeightRecorder:
         self.heights.append(centres[:, 2] - np.asarray(self._terrain.height(centres[:, :2]), float) - self._radius)
         self.contacts.append(foot_contacts(summarize_contacts(self._contact_results.Eval(context), self._indices),
                                            self._indices))
+        if self._targets is not None:
+            self.targets.append(self._targets.Eval(context).copy())
 
     def monitor(self, period: float):
         """A ``Simulator.set_monitor`` callback that accumulates at the end of the first simulator step
@@ -61,20 +74,27 @@ class FootHeightRecorder:
 
     def summary(self, schedule=None, until: float = math.inf) -> dict:
         """Per leg, over the samples up to `until` (e.g. a fall): median, 90th percentile and highest
-        foot height (m), the fraction of samples above each of THRESHOLDS_M, and the swings
-        (:func:`swing_stats`); with a CommandSchedule the same per phase."""
+        foot height (m), the fraction of samples above each of THRESHOLDS_M, the swings
+        (:func:`swing_stats`) and, where the joint targets were recorded, ``joint_targets``
+        (:func:`target_stats`); with a CommandSchedule the same per phase."""
         t = np.asarray(self.times, float)
         h = np.asarray(self.heights, float).reshape(-1, len(LEG_NAMES))
         c = np.asarray(self.contacts, bool).reshape(-1, len(LEG_NAMES))
         keep = t <= until + 1e-9
         t, h, c = t[keep], h[keep], c[keep]
+        q = np.asarray(self.targets, float).reshape(-1, 3 * len(LEG_NAMES))[keep] if self.targets else None
         period = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
-        out = {"legs": list(LEG_NAMES), **_stats(h), "swings": swing_stats(h, c, period)}
+
+        def block(rows):
+            out = {**_stats(h[rows]), "swings": swing_stats(h[rows], c[rows], period)}
+            if q is not None:
+                out["joint_targets"] = target_stats(q[rows], period)
+            return out
+
+        out = {"legs": list(LEG_NAMES), **block(slice(None))}
         if schedule is not None:
             index = schedule.phase_index(t)
-            out["phases"] = [{"name": p.name, **_stats(h[index == i]),
-                              "swings": swing_stats(h[index == i], c[index == i], period)}
-                             for i, p in enumerate(schedule.phases)]
+            out["phases"] = [{"name": p.name, **block(index == i)} for i, p in enumerate(schedule.phases)]
         return out
 
 
@@ -100,6 +120,27 @@ def swing_stats(heights: np.ndarray, contacts: np.ndarray, period: float) -> dic
         legs["median_apex"].append(float(np.median(apexes)) if apexes else None)
         legs["max_apex"].append(max(apexes) if apexes else None)
     return {"sample_period": period, **legs}
+
+
+def target_stats(targets: np.ndarray, period: float) -> dict:
+    """Per leg, from joint targets (n, 12; three joints a leg, LEG_NAMES order) sampled every `period`
+    s: ``rms_change``, the rms change of the leg's targets from one sample to the next (rad);
+    ``dominant_hz``, the peak of the summed power spectrum of its three mean-removed targets; and
+    ``fraction_above_hz``, the share of that power above HIGH_FREQUENCY_HZ. None where there are
+    fewer than 4 samples or the targets do not move."""
+    legs = {"rms_change": [], "dominant_hz": [], "fraction_above_hz": []}
+    n = len(targets)
+    frequencies = np.fft.rfftfreq(n, period) if n >= 4 and period > 0 else None
+    for leg in range(len(LEG_NAMES)):
+        q = targets[:, 3 * leg:3 * leg + 3]
+        power = (None if frequencies is None
+                 else (np.abs(np.fft.rfft(q - q.mean(axis=0), axis=0)) ** 2).sum(axis=1)[1:])
+        moving = power is not None and power.sum() > 1e-20
+        legs["rms_change"].append(float(np.sqrt(np.mean(np.diff(q, axis=0) ** 2))) if n >= 2 else None)
+        legs["dominant_hz"].append(float(frequencies[1:][np.argmax(power)]) if moving else None)
+        legs["fraction_above_hz"].append(float(power[frequencies[1:] > HIGH_FREQUENCY_HZ].sum() / power.sum())
+                                         if moving else None)
+    return {"high_frequency_hz": HIGH_FREQUENCY_HZ, **legs}
 
 
 def _stats(h: np.ndarray) -> dict:

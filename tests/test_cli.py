@@ -30,6 +30,7 @@ def test_simulate_json_from_subprocess():
     # ... and never leaves it: no swings.
     assert feet["swings"]["sample_period"] == pytest.approx(0.01)
     assert feet["swings"]["per_second"] == [0.0] * 4 and feet["swings"]["median_duration"] == [None] * 4
+    assert "joint_targets" not in feet  # the standing PD's targets are a fixed input, not a controller's
 
 
 def test_simulate_html_replay(tmp_path):
@@ -71,6 +72,10 @@ def test_simulate_without_arguments_runs_the_default_demo():
     swings = walk["swings"]
     assert all(n > 0 for n in swings["per_second"]), swings
     assert all(0 < d < 4.0 for d in swings["median_duration"]) and all(a > 0 for a in swings["median_apex"])
+    # ... and the joint targets move: per leg, their rms change per update and where their power lies.
+    targets = walk["joint_targets"]
+    assert all(r > 0 for r in targets["rms_change"]) and all(0 < f <= 50 for f in targets["dominant_hz"])
+    assert all(0 <= x <= 1 for x in targets["fraction_above_hz"]), targets
 
 
 def test_simulate_standing_refuses_a_controller():

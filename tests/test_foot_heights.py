@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from diagrams.foot_heights import swing_stats
+from diagrams.foot_heights import HIGH_FREQUENCY_HZ, swing_stats, target_stats
 
 
 def test_swing_stats_counts_complete_swings_with_their_duration_and_apex():
@@ -32,6 +32,27 @@ def test_swing_stats_counts_complete_swings_with_their_duration_and_apex():
 def test_swing_stats_of_no_samples():
     out = swing_stats(np.zeros((0, 4)), np.zeros((0, 4), bool), 0.0)
     assert out["per_second"] == [None] * 4 and out["max_apex"] == [None] * 4
+
+
+def test_target_stats_tell_a_gait_from_a_vibration():
+    period, n = 0.01, 400  # 4 s at the control rate: 0.25 Hz bins
+    t = np.arange(n) * period
+    q = np.zeros((n, 12))
+    q[:, 0:3] = 0.3 * np.sin(2 * np.pi * 3.0 * t)[:, None]  # LF: a 3 Hz stride
+    q[:, 3:6] = 0.2 * np.sin(2 * np.pi * 19.0 * t)[:, None] + 0.05 * np.sin(2 * np.pi * 2.0 * t)[:, None]  # RF
+    q[:, 6:9] = 0.1  # LH: held
+    q[:, 9] = np.where(np.arange(n) % 2 == 0, 0.1, -0.1)  # RH hip: flips every update (50 Hz)
+    out = target_stats(q, period)
+    assert out["high_frequency_hz"] == HIGH_FREQUENCY_HZ
+    assert out["dominant_hz"][:2] == pytest.approx([3.0, 19.0]) and out["dominant_hz"][3] == pytest.approx(50.0)
+    assert out["fraction_above_hz"][0] < 1e-3 and out["fraction_above_hz"][1] == pytest.approx(0.2**2 / (0.2**2 + 0.05**2), abs=1e-3)
+    assert out["fraction_above_hz"][3] == pytest.approx(1.0)
+    assert out["dominant_hz"][2] is None and out["fraction_above_hz"][2] is None and out["rms_change"][2] == 0.0
+    # rms change: a sine of amplitude A at f sampled every dt changes by about A 2 pi f dt / sqrt(2) rms
+    assert out["rms_change"][0] == pytest.approx(0.3 * 2 * np.pi * 3.0 * period / np.sqrt(2), rel=0.01)
+    assert out["rms_change"][3] == pytest.approx(np.sqrt(0.2**2 / 3), rel=0.01)  # one joint of three flips by 0.2
+    short = target_stats(q[:3], period)
+    assert short["dominant_hz"] == [None] * 4 and short["rms_change"][0] is not None
 
 
 def test_the_recorders_monitor_samples_every_period_and_leaves_the_simulation_as_it_was():

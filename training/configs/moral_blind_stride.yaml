@@ -1,23 +1,26 @@
 # MorAL_blind, the gait redone (issue 8): stage 4 again from the same start (stage 3's iteration 65,
-# whose policy mean still stands), with what should stop the taps from being learned at all. Every
-# later MorAL_blind stage inherited stage 4's gait: each foot leaves the ground 11-20 times a second
-# for 20-30 ms, about 1 cm high (docs/training.md, "What we learned"), and five stages of reward
-# changes on that lineage (stages 9-13) moved its swing height only slowly.
-# - rewards.air_time_min_swing 0: every loss of contact is a swing, so each tap pays the air-time
-#   touchdown cost (T - 0.5) instead of hiding under the 25 ms flicker filter;
+# whose policy mean stands still), with what should keep the taps from being learned at all. Every
+# later MorAL_blind stage inherited stage 4's gait, which is a vibration: the actor's mean drives every
+# joint target at 16-20 Hz (99 % of the action's power above 8 Hz, 0.4-0.7 rms in action units; MorAL's
+# bound: 3 Hz), and the feet tap at that rate, 20-30 ms and 1 cm high (docs/training.md, "What we
+# learned").
+# - rewards.action_smoothness, action_smoothness_2 and joint_acceleration at four times the paper's
+#   weights: times k_c 0.25 that is the paper's own weight for the three terms that price a vibration,
+#   while every other penalty stays at a quarter. On stage 13's vibrating gait they cost 0.0065 per step
+#   after k_c, more than walking gains over standing (0.004 of lin_vel at 40 % of the ranges); a 3 Hz
+#   gait's cost a tenth of that;
 # - rewards.swing_height 48: a touchdown under a moving command earns min(apex / h_t, 1), h_t = 7.5 cm
-#   on A1. Times k_c 0.25 that is 12 per full-height touchdown against an air-time cost of at most 1.5:
-#   at four touchdowns per foot per second a full-height gait earns about half of lin_vel's most (0.03
-#   per step); a 1 cm tap nets 1.6 - 0.7 = 0.9 per touchdown, so tapping 15 times a second earns under
-#   a third of striding at 4 (15 x 0.9 against 4 x 11.7 per foot and second);
-# - runner.action_noise_correlation 0.9: the action noise an AR(1) process with a 95 ms correlation
-#   time instead of white, so that exploration tries lifting a leg for a swing's length, not for one
-#   10 ms control period (systems/policy.py:correlated_noise).
-# The reward changes alone, with white noise, did not do it: from the same start at swing_height 24
-# (65 iterations) and 48 (75 iterations) A1's policy mean tapped 13-16 times a second for 30-40 ms
-# by iteration 60-70, as stage 4's did, only higher (median apex 1.4-2.6 cm at 48).
-# Everything else as stage 4 (40 % of the ranges, action std 0.15, k_c held at 0.25, unclipped reward),
-# so that the gait that emerges can be compared with stage 4's at the same iterations.
+#   on A1, times k_c 12 per full-height touchdown against an air-time cost of at most 1.5;
+# - rewards.air_time_min_swing 0: every loss of contact is a swing and pays the air-time cost.
+# - runner.action_noise_correlation 0.9: AR(1) action noise (95 ms correlation time) instead of white.
+#   With white noise at 100 Hz the smoothness terms mostly price the noise: at iteration 1, before any
+#   vibration, they already cost 0.0054 per step of the 0.0072 they reached once the mean vibrated, so
+#   their gradient against the mean's vibration is small. Correlated noise changes 3 times less from
+#   one update to the next (sqrt(2 (1 - rho)) = 0.45 of its std, white: 1.41), so they see the policy.
+# What did not do it, each from the same start: swing_height 24 and 48 with white noise (65 and 73
+# iterations), 48 with the AR(1) noise alone (89 iterations), and 48 with the smoothness terms at four
+# times the paper's weights and white noise (62 iterations): the mean vibrated at 16-17 Hz by
+# iteration 5-85 every time.
 name: moral_blind_stride
 env:
   variant: moral_blind
@@ -39,6 +42,9 @@ rewards:
   only_positive_rewards: false
   air_time_min_swing: 0.0
   swing_height: 48.0
+  action_smoothness: -0.48
+  action_smoothness_2: -0.2
+  joint_acceleration: -4.0e-7
 ppo:
   num_mini_batches: 4
   learning_rate: 1.0e-4
