@@ -16,7 +16,7 @@ from training.config import named_config
 from training.env import World
 from training.runner import Runner
 from training.vector_env import VectorEnv
-from training.warm_start import can_widen, widen_actor_for_heightmap
+from training.warm_start import can_widen, shares_networks, widen_actor_for_heightmap
 
 SCAN = slice(60, 168)  # Hn in PPAL's o^a: after v* (3), o^h (45), q^n (12); o_m* (17) follows
 
@@ -118,3 +118,26 @@ def test_the_widened_controller_rolls_out_exactly_as_the_blind_one_on_stairs():
         actions.append(np.array([env.step().action[0] for _ in range(10)]))
     assert np.abs(actions[0]).max() > 0
     np.testing.assert_allclose(actions[1], actions[0], rtol=0, atol=1e-5)
+
+
+def test_moral_and_moral_plus_start_each_others_runs_as_they_are(tmp_path):
+    """The same networks (MorAL trains on A1, MorAL+ on the four references): no option needed, and the
+    run's networks are the checkpoint's to the last weight; other variants are still refused."""
+    assert shares_networks("moral", "moral_plus") and shares_networks("moral_plus", "moral")
+    assert not shares_networks("moral_blind", "moral_plus") and not shares_networks("moral_plus", "ppal")
+    source = _trained_looking("moral")
+    path = save_checkpoint(tmp_path / "moral.pt", source, config={})
+    config = _ppal_run_config(init_checkpoint=str(path))
+    config = dataclasses.replace(config, env=dataclasses.replace(config.env, variant="moral_plus"))
+    messages = []
+    with Runner(config, tmp_path / "run", log=messages.append) as runner:
+        for key, value in source.state_dict().items():
+            if not key.endswith("actor.std"):  # the std is the run's runner.action_std
+                assert torch.equal(runner.networks.state_dict()[key], value), key
+        assert any("moral networks start this moral_plus run" in m for m in messages)
+        runner.train()
+    assert load_checkpoint(tmp_path / "run" / "checkpoints" / "model_000001.pt", "moral_plus")[0].variant_name == "moral_plus"
+    blind = save_checkpoint(tmp_path / "blind.pt", _trained_looking("moral_blind"), config={})
+    config = dataclasses.replace(config, runner=dataclasses.replace(config.runner, init_checkpoint=str(blind)))
+    with pytest.raises(CheckpointError, match="'moral_blind' but 'moral_plus'"):
+        Runner(config, tmp_path / "refused", log=lambda m: None)

@@ -51,7 +51,7 @@ from training.mean_probe import probe_policy_mean
 from training.metrics import alive_return, estimator_errors, robot_groups, speed_ratios
 from training.pool import make_pool
 from training.ppo import PPO
-from training.warm_start import widen_actor_for_heightmap
+from training.warm_start import shares_networks, widen_actor_for_heightmap
 from training.worker import RolloutRequest, WorkerSpec, curriculum_snapshot, make_curricula
 
 HISTORY_SIZE = 270
@@ -348,6 +348,9 @@ class Runner:
             networks = widen_actor_for_heightmap(load_checkpoint(path)[0], variant)
             self.log(f"{stored} actor widened to {variant}'s: the Hn inputs' weights zero, their normaliser "
                      f"from the critic's H statistics")
+        elif stored != variant and shares_networks(stored, variant):
+            networks = load_checkpoint(path, stored)[0]
+            self.log(f"{stored} networks start this {variant} run (the same networks; the training robots differ)")
         else:
             networks, _, _ = load_checkpoint(path, variant)
         self.networks.load_state_dict(networks.state_dict())

@@ -20,6 +20,11 @@ Net2Net (Chen et al., 2016):
 
 Only blind-actor, perceptive-critic sources qualify: a blind critic
 (MorAL_blind) has no statistics of H to start the new inputs from.
+
+Variants whose networks are the same (:func:`shares_networks`: MorAL and MorAL+,
+which differ only in the robots they train on) start each other's runs as they
+are, with no option: a MorAL checkpoint trained on A1 starts a MorAL+ run over
+the four references as a robot curriculum would.
 """
 
 from __future__ import annotations
@@ -30,6 +35,13 @@ from systems.networks import ControllerNetworks, make_networks
 from systems.policy import actor_observation_layout
 from systems.variants import HEIGHTMAP_SIZE, VARIANTS
 from systems.variants import variant as lookup_variant
+
+
+def shares_networks(source_variant: str, target_variant: str) -> bool:
+    """Whether `source_variant`'s networks are `target_variant`'s: the same actor and critic inputs
+    (the variants may differ in their training robots); a variant shares its own."""
+    s, t = lookup_variant(source_variant), lookup_variant(target_variant)
+    return s.actor_heightmap == t.actor_heightmap and s.critic_heightmap == t.critic_heightmap
 
 
 def can_widen(source_variant: str, target_variant: str) -> bool:

@@ -13,7 +13,7 @@
 #   on A1, times k_c 12 per full-height touchdown against an air-time cost of at most 1.5;
 # - rewards.air_time_min_swing 0: every loss of contact is a swing and pays the air-time cost.
 # - runner.action_noise_correlation 0.9: AR(1) action noise (95 ms correlation time) instead of white.
-#   With white noise at 100 Hz the smoothness terms mostly price the noise: at iteration 1, before any
+#   With white noise at 100 Hz the action-smoothness terms mostly price the noise: at iteration 1, before any
 #   vibration, they already cost 0.0054 per step of the 0.0072 they reached once the mean vibrated, so
 #   their gradient against the mean's vibration is small. Correlated noise changes 3 times less from
 #   one update to the next (sqrt(2 (1 - rho)) = 0.45 of its std, white: 1.41), so they see the policy.
