@@ -6,17 +6,17 @@
 # alone from its four-robot stage 3 vibrated too, so the gait is chosen before that. MorAL and MorAL+
 # have the same networks (they differ only in their training robots), so the shipped MorAL
 # (stage 10's iteration 159) starts this run as it is (training/warm_start.py:shares_networks).
-# Settings: MorAL's stage 10 (80 % of the ranges, episodes ending below 0.55 of the nominal height) with
-# the four references, action std 0.05 -> 0.1 for the new robots and k_c 0.54 -> 0.25 (the four-robot
-# stages' value): at 0.54 the MorAL policy's per-step reward on the four robots started at -0.084, so
-# staying alive was worth less than the termination penalty and falling would have paid. Judge it by
+# Settings: MorAL's stage 10 (80 % of the ranges) with the four references, action std 0.05 -> 0.1 for
+# the new robots, k_c 0.54 -> 0.25 and no posture termination (the four-robot stages' values): at 0.54
+# the MorAL policy's per-step reward on the four robots started at -0.084, so staying alive was worth
+# less than the termination penalty, and with episodes ending below 0.55 of the nominal height (MorAL's
+# stage 10) the rollouts fell 130 times per simulated minute at iteration 39, the probe's bigger robots
+# 9 times in 4 s, while A1's share of the commanded speed fell from 0.75 to 0.39. Judge it by
 # `foot_heights.joint_targets` and `swings` on docs/schedules/forward_walk.yaml, per robot.
 name: moral_plus_from_moral
 env:
   variant: moral_plus
   terrain_kinds: [flat]
-  terminate_on_posture: true
-  posture_min_height: 0.55
   commands:
     range_fraction: 0.8
 runner:
