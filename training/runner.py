@@ -346,13 +346,11 @@ class Runner:
         variant, stored = self.config.env.variant, checkpoint_variant(path)
         if stored != variant and self.config.runner.init_widen_actor:
             networks = widen_actor_for_heightmap(load_checkpoint(path)[0], variant)
-            self.log(f"{stored} actor widened to {variant}'s: the Hn inputs' weights zero, their normaliser "
-                     f"from the critic's H statistics")
-        elif stored != variant and shares_networks(stored, variant):
-            networks = load_checkpoint(path, stored)[0]
-            self.log(f"{stored} networks start this {variant} run (the same networks; the training robots differ)")
-        else:
-            networks, _, _ = load_checkpoint(path, variant)
+            self.log(f"{stored} actor widened to {variant}'s: Hn weights zero, normaliser from the critic's H")
+        else:  # the same networks (moral <-> moral_plus) start each other's runs; other variants are refused
+            networks = load_checkpoint(path, stored if shares_networks(stored, variant) else variant)[0]
+            if stored != variant:
+                self.log(f"{stored} networks start this {variant} run (the same networks; the training robots differ)")
         self.networks.load_state_dict(networks.state_dict())
         # Exploration is this run's choice: the action std starts at runner.action_std, not the checkpoint's.
         previous = float(self.networks.actor.std.detach().mean())

@@ -120,14 +120,12 @@ class VectorEnv:
         self.noise_correlation = check_noise_correlation(noise_correlation)
         self.config, self.weights, self.num_envs = env_config, reward_weights, num_envs
         self.variant = lookup_variant(variant)
-        self.dt = sim.control_period
-        self.substeps = round(sim.control_period / sim.time_step)
+        self.dt, self.substeps = sim.control_period, round(sim.control_period / sim.time_step)
         self.max_episode_steps = round(env_config.episode_length_s / self.dt)
         self.rebuild_period_s = max(env_config.rebuild_period_s, env_config.episode_length_s)
         self.sensor = HeightmapSensorConfig() if sensor_config is None else sensor_config
-        self.worlds: list = []
+        self.worlds, self.seconds_since_build = [], math.inf
         self.builds = self.failures = 0
-        self.seconds_since_build = math.inf
         self.set_weights(networks)
 
     # --- weights ---------------------------------------------------------------------------------
