@@ -7,10 +7,11 @@
 # (0.24 rad), the std of MorAL+ stages 5-7, in which the four robots first walked. Everything else
 # as stage 1. Judge it per robot by `foot_heights.joint_targets` and `swings` on
 # docs/schedules/forward_walk.yaml: stride (2-4 Hz) or vibration (13-21 Hz)?
-# Result (269 iterations, 4.41 M samples, 0.85 h, stopped while improving, committed resumable in
+# Result (335 iterations, 5.49 M samples, 1.05 h, committed resumable at 269 in
 # checkpoints/in_progress/moral_plus_from_moral_std04/): after 140-180 iterations ANYmal B and C begin
-# to walk (probe mean 0.69 and 0.28 of the commanded speed at 260); the nominal heavy robots do not yet
-# start from a standstill, and A1's stride takes on high-frequency content (40-80 % above 8 Hz).
+# to walk (probe mean 0.69 and 0.28 of the commanded speed at 260), not yet from a standstill on the
+# nominal robots; by 335 the vibration is back (A1 70-90 % of its targets' power above 8 Hz, ANYmal B
+# and C trembling at 10-13 Hz).
 name: moral_plus_from_moral_std04
 env:
   variant: moral_plus
