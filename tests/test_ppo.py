@@ -100,3 +100,62 @@ def test_ppo_learns_a_point_mass_task():
     assert before < -15
     assert after > -8, (before, after)
     assert np.isfinite(stats["policy/kl"]) and stats["policy/learning_rate"] > 0
+
+
+def test_mini_batches_pair_each_step_with_its_episode_successor():
+    # T = 3, N = 2; env 1's episode ends at step 0, so its pair (0 -> 1) crosses a reset.
+    s = RolloutStorage(3, 2, {"policy": 1}, 1)
+    s.observations["policy"][:, :, 0] = torch.tensor([[0.0, 10.0], [1.0, 11.0], [2.0, 12.0]])
+    s.dones[0, 1] = 1.0
+    s.step = 3
+    (batch,) = s.mini_batches(1, 1, torch.Generator().manual_seed(0), with_next=True)
+    pairs = {(float(o), float(n), float(v)) for o, n, v in
+             zip(batch["obs/policy"][:, 0], batch["next/obs/policy"][:, 0], batch["next_valid"])}
+    assert {(o, n) for o, n, v in pairs if v == 1.0} == {(0.0, 1.0), (1.0, 2.0), (11.0, 12.0)}
+    assert {o for o, n, v in pairs if v == 0.0} == {10.0, 2.0, 12.0}  # reset, and the rollout's last step
+    (plain,) = s.mini_batches(1, 1, torch.Generator().manual_seed(0))
+    assert not any(k.startswith("next") for k in plain)
+
+
+def _alternating_rollout(ppo: PPO, num_steps=16, num_envs=8):
+    """Observations flip between +1 and -1 every step; rewards 0 (the surrogate only chases the critic's noise)."""
+    ppo.init_storage(num_steps, num_envs, {"policy": 1}, 1)
+    sign = 1.0
+    for _ in range(num_steps):
+        obs = {"policy": torch.full((num_envs, 1), sign)}
+        ppo.act(obs)
+        ppo.process_env_step(torch.zeros(num_envs), torch.zeros(num_envs))
+        sign = -sign
+    ppo.compute_returns({"policy": torch.full((num_envs, 1), sign)})
+
+
+def _mean_gap(policy) -> float:
+    with torch.no_grad():
+        mean = policy.distribution({"policy": torch.tensor([[1.0], [-1.0]])}).mean
+    return float((mean[0] - mean[1]).abs())
+
+
+@pytest.mark.parametrize("coef", [0.0, 1.0])
+def test_action_smoothness_loss_shrinks_the_mean_step_to_step_change(coef):
+    policy = MlpActorCritic(1, 1, hidden=(16,), action_std=0.5, seed=3)
+    with torch.no_grad():  # make the mean flip with the observation: a vibrating closed loop
+        policy.actor[-1].weight.mul_(20.0)
+    before = _mean_gap(policy)
+    ppo = PPO(policy, PPOConfig(action_smoothness_coef=coef, learning_rate=1e-2, schedule="fixed",
+                                max_learning_rate=1e-2, num_mini_batches=2), seed=0)
+    for _ in range(10):
+        _alternating_rollout(ppo)
+        stats = ppo.update()
+    after = _mean_gap(policy)
+    assert before > 0.5
+    if coef == 0.0:
+        assert "loss/action_smoothness" not in stats
+        assert after > 0.9 * before, (before, after)  # PPO alone leaves the flip in place
+    else:
+        assert stats["loss/action_smoothness"] >= 0.0
+        assert after < 0.5 * before, (before, after)
+
+
+def test_action_smoothness_coef_is_validated():
+    with pytest.raises(ValueError, match="ppo.action_smoothness_coef"):
+        PPOConfig(action_smoothness_coef=-0.1)

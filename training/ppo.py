@@ -83,6 +83,14 @@ class PPOConfig:
     deviations: at 1e-3 a fresh run's update overflowed in its second iteration. From a trained
     estimator 1e-3 is safe (MorAL+ stage 12)."""
 
+    action_smoothness_coef: float = 0.0
+    """Weight of a temporal smoothness loss on the policy mean (ours, not the paper's; 0 = off, the
+    paper's loss): coef x the mean, over consecutive steps of one episode in the rollout, of
+    mean_j (mu_j(s_{t+1}) - mu_j(s_t))^2 in action units (CAPS' temporal term, Mysore et al. 2021,
+    squared). Unlike the reward's action-smoothness terms, which price the executed actions and so
+    mostly the exploration noise, it prices the mean's own step-to-step change and reaches it by its
+    exact gradient (docs/training.md, the vibrating gait)."""
+
     def __post_init__(self):
         checks = {
             "gamma": (0 < self.gamma <= 1, "(0, 1]"), "lam": (0 <= self.lam <= 1, "[0, 1]"),
@@ -95,6 +103,7 @@ class PPOConfig:
             "max_learning_rate": (self.learning_rate <= self.max_learning_rate < 1, "[learning_rate, 1)"),
             "max_grad_norm": (self.max_grad_norm > 0, "> 0"), "estimator_beta": (0 <= self.estimator_beta <= 1, "[0, 1]"),
             "estimator_learning_rate": (0 < self.estimator_learning_rate < 1, "(0, 1)"),
+            "action_smoothness_coef": (self.action_smoothness_coef >= 0, ">= 0"),
         }
         for name, (ok, allowed) in checks.items():
             value = getattr(self, name)
@@ -202,9 +211,12 @@ class PPO:
         c, s = self.config, self.storage
         if not s.full:
             raise RuntimeError(f"update() with a storage holding {s.step} of {s.num_steps} steps")
+        smooth = c.action_smoothness_coef > 0
         sums = {"surrogate": 0.0, "value": 0.0, "entropy": 0.0, "estimator": 0.0, "kl": 0.0}
+        if smooth:
+            sums["action_smoothness"] = 0.0
         count = 0
-        for batch in s.mini_batches(c.num_mini_batches, c.num_learning_epochs, self.generator):
+        for batch in s.mini_batches(c.num_mini_batches, c.num_learning_epochs, self.generator, with_next=smooth):
             obs = {k[4:]: v for k, v in batch.items() if k.startswith("obs/")}
             distribution = self.policy.distribution(obs)
             mean, std = distribution.mean, distribution.stddev.expand_as(distribution.mean)
@@ -233,6 +245,10 @@ class PPO:
                 value_loss = (value - batch["returns"]).pow(2).mean()
             entropy = distribution.entropy().sum(-1).mean()
             loss_pi = surrogate + c.value_loss_coef * value_loss - c.entropy_coef * entropy
+            if smooth:
+                smoothness = self._mean_smoothness(batch, mean)
+                loss_pi = loss_pi + c.action_smoothness_coef * smoothness
+                sums["action_smoothness"] += smoothness.item()
             auxiliary = self.policy.auxiliary_loss(obs)
             loss = loss_pi if auxiliary is None else c.estimator_beta * auxiliary + (1 - c.estimator_beta) * loss_pi
 
@@ -256,6 +272,13 @@ class PPO:
         out = {f"loss/{k}" if k != "kl" else "policy/kl": v / count for k, v in sums.items()}
         out["policy/learning_rate"] = self.learning_rate
         return out
+
+    def _mean_smoothness(self, batch: dict[str, torch.Tensor], mean: torch.Tensor) -> torch.Tensor:
+        """Mean over the batch's valid (s_t, s_{t+1}) pairs of mean_j (mu_j(s_{t+1}) - mu_j(s_t))^2."""
+        following = {k[9:]: v for k, v in batch.items() if k.startswith("next/obs/")}
+        change = (self.policy.distribution(following).mean - mean).pow(2).mean(-1)
+        valid = batch["next_valid"]
+        return (change * valid).sum() / valid.sum().clamp(min=1.0)
 
     def state_dict(self) -> dict:
         state = {"optimizer": self.optimizer.state_dict(), "learning_rate": self.learning_rate,

@@ -75,9 +75,15 @@ class RolloutStorage:
             self.advantages[t] = advantage
         self.returns = self.advantages + self.values
 
-    def mini_batches(self, num_mini_batches: int, num_epochs: int,
-                     generator: torch.Generator | None = None) -> Iterator[dict[str, torch.Tensor]]:
-        """`num_epochs` passes over a random permutation of all T*N samples, in `num_mini_batches` pieces."""
+    def mini_batches(self, num_mini_batches: int, num_epochs: int, generator: torch.Generator | None = None,
+                     with_next: bool = False) -> Iterator[dict[str, torch.Tensor]]:
+        """`num_epochs` passes over a random permutation of all T*N samples, in `num_mini_batches` pieces.
+
+        With `with_next`, each sample also carries the observation of its environment's next step
+        (``next/obs/<name>``) and ``next_valid``: 1 where that step is in the same episode and in this
+        rollout, 0 after the episode ended (``dones``) and at the rollout's last step, whose next
+        observation is not stored (PPO's action-smoothness term reads these pairs).
+        """
         total = self.num_steps * self.num_envs
         if not 1 <= num_mini_batches <= total:
             raise ValueError(f"num_mini_batches: must be in [1, {total}] (T*N samples), got {num_mini_batches}")
@@ -89,6 +95,14 @@ class RolloutStorage:
         }
         for k, v in self.observations.items():
             flat[f"obs/{k}"] = v.flatten(0, 1)
+        if with_next:
+            # Step t's successor is t + 1 in the same column; the last row points at itself, masked.
+            following = torch.cat([torch.arange(1, self.num_steps), torch.tensor([self.num_steps - 1])])
+            for k, v in self.observations.items():
+                flat[f"next/obs/{k}"] = v[following].flatten(0, 1)
+            valid = 1.0 - self.dones
+            valid[-1] = 0.0
+            flat["next_valid"] = valid.flatten(0, 1)
         size = total // num_mini_batches
         for _ in range(num_epochs):
             order = torch.randperm(total, generator=generator)
