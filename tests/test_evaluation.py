@@ -215,16 +215,19 @@ def test_bad_recipe_names_the_field():
 def test_cli_evaluate_json(hold_pose, tmp_path, capsys):
     out = tmp_path / "eval"
     code = main(["evaluate", "--checkpoint", str(hold_pose), "--protocol", "success", "--robots", "a1",
-                 "--out", str(out), "--segments", "1", "--seconds", "1", "--workers", "1", "--json"])
+                 "--out", str(out), "--segments", "1", "--seconds", "1", "--workers", "1", "--time-step", "0.0025",
+                 "--json"])
     assert code == 0
     result = json.loads(capsys.readouterr().out)
     assert result["protocol"] == "success" and result["segments"] == 1 and result["rows"][0]["robot"] == "a1"
     assert (out / "report.md").exists() and (out / "results.json").exists() and (out / "success.png").exists()
+    assert json.loads((out / "results.json").read_text())["config"]["time_step"] == 0.0025
 
 
 @pytest.mark.parametrize("extra, message", [
     (["--range-fraction", "1.5"], "range_fraction"), (["--stair-heights", "0.1"], "--stair-heights"),
     (["--robots", "spot"], "unknown robot"), (["--workers", "0"], "--workers"),
+    (["--time-step", "-0.001"], "time_step"),
 ])
 def test_cli_evaluate_bad_input_exits_2(hold_pose, tmp_path, capsys, extra, message):
     code = main(["evaluate", "--checkpoint", str(hold_pose), "--protocol", "success", "--out", str(tmp_path),

@@ -44,6 +44,9 @@ def register(subparsers) -> None:
     p.add_argument("--range-fraction", type=float, default=None,
                    help="fraction of the training command ranges (default 1; sweep 0.8)")
     p.add_argument("--seed", type=int, default=None, help="base seed (default 0)")
+    p.add_argument("--time-step", type=float, default=None,
+                   help="physics step, s (default 0.005, what training uses); a finer one (0.001) checks that a "
+                        "gait is not a property of the step (benchmarks/time_step_convergence.py)")
     p.add_argument("--sweep", default=None, help="sweep: which of mass,push,friction (default all)")
     p.add_argument("--mass-fractions", default=None, help="sweep: added base mass as fractions of the base mass")
     p.add_argument("--push-speeds", default=None, help="sweep: push velocity kicks, m/s")
@@ -64,7 +67,7 @@ def _overrides(args) -> dict:
     if args.config is not None:
         out.update(_read_config(args.config))
     flags = {"segments": args.segments, "segment_seconds": args.seconds, "range_fraction": args.range_fraction,
-             "seed": args.seed}
+             "seed": args.seed, "time_step": args.time_step}
     lists = {"parameters": (args.sweep, _names), "added_mass_fractions": (args.mass_fractions, _floats),
              "push_speeds": (args.push_speeds, _floats), "frictions": (args.frictions, _floats),
              "max_heights": (args.stair_heights, _floats), "step_sizes": (args.stair_steps, _floats),

@@ -10,6 +10,9 @@
 # gradient, and leaves the noise that starts the heavy robots' steps alone. Squared, so it weighs a
 # vibration (0.3-0.8 action units per update) 10-50 times a 2.5-3 Hz stride (about 0.1-0.2).
 # Judge it per robot by `foot_heights.joint_targets` and `swings` on docs/schedules/forward_walk.yaml.
+# Result (30 iterations, 0.49 M samples): the vibration went and walking with it: probe mean 0.02 of
+# the commanded speed at 20 (A1 0.05), A1 shuffles at 0.23 m/s on forward_walk.yaml, the heavy robots
+# stand (checkpoints/in_progress/moral_plus_from_moral_smooth/, try c2_269).
 name: moral_plus_from_moral_smooth
 env:
   variant: moral_plus

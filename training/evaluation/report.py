@@ -95,7 +95,7 @@ def markdown_report(evaluation, plot_names) -> str:
         f"mean yaw-rate error ≤ {crit.yaw_abs:g} + {crit.yaw_rel:g}·|ω_cmd| rad/s"
         + ("" if crit.require_tracking else " (tracking not required)"),
         f"- {len(evaluation.segments)} segments, {sum(s.simulated_seconds for s in evaluation.segments):.1f} s "
-        f"simulated; SR* intervals are 95 % Wilson intervals", "",
+        f"simulated at a {1000 * c.time_step:g} ms physics step; SR* intervals are 95 % Wilson intervals", "",
     ]
     if protocol == "tracking":
         for payload in dict.fromkeys(r["payload"] for r in rows):
