@@ -40,7 +40,9 @@ class SimulationConfig:
     """Physics settings of a simulation Diagram."""
 
     time_step: float = 0.005
-    """Physics step of the discrete plant, s (0 < time_step <= 0.02)."""
+    """Physics step of the discrete plant, s (0 < time_step <= 0.02). Every shipped controller trained
+    at this 5 ms; the MorAL+ and PPAL gaits stop walking at 1-2 ms, i.e. they depend on this step's
+    numerics, while MorAL's and MorAL_blind's do not (benchmarks/time_step_convergence.py)."""
     control_period: float = 0.01
     """Controller period, s (100 Hz in the paper); a multiple of time_step."""
     contact_model: str = "point"
