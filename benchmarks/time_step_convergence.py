@@ -18,7 +18,6 @@ the reference: its speed is the same at every step tried.
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 from benchmarks.common import machine, parser, report
@@ -30,13 +29,10 @@ CONTROL_PERIOD = 0.01
 
 def walk_phase(variant: str, robot: str, time_step: float, approximation: str, seed: int = 0) -> dict:
     """One closed-loop run of the shipped `variant` on reference `robot`: the walk phase's numbers."""
-    from pydrake.systems.analysis import Simulator
-
     from diagrams.closed_loop import make_closed_loop
     from diagrams.command_schedule import load_schedule
+    from diagrams.commands.simulate import run_recorded
     from diagrams.default_controller import resolve_networks
-    from diagrams.foot_heights import FootHeightRecorder
-    from diagrams.monitor import run_monitored
     from diagrams.simulation import SimulationConfig
     from diagrams.tracking import TrackingRecorder
     from models.reference_robots import reference_robot
@@ -50,13 +46,8 @@ def walk_phase(variant: str, robot: str, time_step: float, approximation: str, s
                             config, seed=seed, command_schedule=schedule)
     context = loop.diagram.CreateDefaultContext()
     loop.set_initial_state(context, seed=seed)
-    tracking, feet = TrackingRecorder(loop.diagram), FootHeightRecorder(loop.diagram, loop.sim)
-    simulator = Simulator(loop.diagram, context)
-    simulator.set_monitor(feet.monitor(CONTROL_PERIOD))
-    simulator.Initialize()
-    start = time.perf_counter()
-    stats = run_monitored(loop.sim, simulator, schedule.seconds, stop_on_failure=False, on_check=tracking.accumulate)
-    wall = time.perf_counter() - start
+    tracking = TrackingRecorder(loop.diagram)
+    stats, feet = run_recorded(loop.diagram, loop.sim, context, config, schedule.seconds, tracking)
     until = stats.failure_time if stats.fell else float("inf")
     walk = [p for p in tracking.summary(schedule, until=until)["phases"] if p["name"] == "walk"][0]
     gait = [p for p in feet.summary(schedule, until=until)["phases"] if p["name"] == "walk"][0]
@@ -66,7 +57,7 @@ def walk_phase(variant: str, robot: str, time_step: float, approximation: str, s
             "swings_per_second": gait["swings"]["per_second"] if reached else None,
             "joint_target_dominant_hz": gait["joint_targets"]["dominant_hz"] if reached else None,
             "joint_target_power_above_8hz": gait["joint_targets"]["fraction_above_hz"] if reached else None,
-            "wall_seconds": wall, "simulated_seconds": stats.simulated_seconds}
+            "wall_seconds": stats.wall_seconds, "simulated_seconds": stats.simulated_seconds}
 
 
 def _split(text: str, cast=str) -> list:

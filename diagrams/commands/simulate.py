@@ -104,13 +104,28 @@ def command_schedule_for(commands: str):
     return load_schedule(commands)
 
 
-def run(args) -> int:
-    import sys
-
+def run_recorded(root, sim, context, config, seconds: float, tracking=None):
+    """Simulate `root` from `context` for `seconds` (a fall does not stop it), the feet recorded every
+    control period and, given a TrackingRecorder, the tracking at every check: (RunStats, FootHeightRecorder)."""
     from pydrake.systems.analysis import Simulator
 
     from diagrams.foot_heights import FootHeightRecorder
     from diagrams.monitor import run_monitored
+
+    feet = FootHeightRecorder(root, sim)
+    simulator = Simulator(root, context)
+    # The feet every control period (a 10 ms tap is a swing too), from a monitor: extra AdvanceTo
+    # stops would move the simulator's steps and with them, chaotically, every number it reports.
+    simulator.set_monitor(feet.monitor(config.control_period))
+    simulator.Initialize()
+    stats = run_monitored(sim, simulator, seconds, stop_on_failure=False,
+                          on_check=tracking.accumulate if tracking else None)
+    return stats, feet
+
+
+def run(args) -> int:
+    import sys
+
     from diagrams.simulation import SimulationConfig, make_simulation_diagram
     from diagrams.standing import standing_joint_targets
 
@@ -150,17 +165,9 @@ def run(args) -> int:
         context = root.CreateDefaultContext()
         loop.set_initial_state(context, seed=args.seed)
         tracking = TrackingRecorder(root)
-    feet = FootHeightRecorder(root, sim)
-
-    simulator = Simulator(root, context)
-    # The feet every control period (a 10 ms tap is a swing too), from a monitor: extra AdvanceTo
-    # stops would move the simulator's steps and with them, chaotically, every number it reports.
-    simulator.set_monitor(feet.monitor(config.control_period))
     if meshcat is not None and args.html:
         sim.meshcat_visualizer.StartRecording()
-    simulator.Initialize()
-    stats = run_monitored(sim, simulator, seconds, stop_on_failure=False,
-                          on_check=tracking.accumulate if tracking else None)
+    stats, feet = run_recorded(root, sim, context, config, seconds, tracking)
     if meshcat is not None and args.html:
         sim.meshcat_visualizer.StopRecording()
         sim.meshcat_visualizer.PublishRecording()
