@@ -139,6 +139,17 @@ def checkpoint_variant(path) -> str:
     return _read_payload(Path(path))["variant"]
 
 
+def checkpoint_time_step(path) -> float | None:
+    """The physics step (s) a checkpoint's controller trained at, its config's
+    ``env.simulation.time_step``; None where its config does not record one (a checkpoint saved
+    outside a training run). `ppal simulate`, `ppal evaluate` and `ppal export --evaluate` run a
+    controller at this step unless told otherwise: a gait can depend on it (the 5 ms gaits of
+    benchmarks/time_step_convergence.py do not walk at 1 ms)."""
+    config = _read_payload(Path(path)).get("config") or {}
+    step = ((config.get("env") or {}).get("simulation") or {}).get("time_step")
+    return None if step is None else float(step)
+
+
 def load_checkpoint(path, expected_variant: str | None = None) -> tuple[ControllerNetworks, dict, dict]:
     """(networks in eval mode, config, extra) from `path`; refuses a checkpoint that does not fit.
 

@@ -134,3 +134,20 @@ def test_default_demo_loads_the_shipped_checkpoint(tmp_path, monkeypatch, capsys
     assert [p["samples"] for p in phases] == [19, 80, 11, 0, 0]
     assert result["falls"] == int(result["fell"])
     assert phases[1]["rmse_v_x"] is not None and phases[3]["rmse_v_x"] is None and phases[3]["mean_velocity"] is None
+
+
+def test_simulate_runs_at_the_step_the_checkpoint_trained_at(tmp_path, capsys):
+    """`ppal simulate --checkpoint`: the physics step its config records (a gait can depend on it,
+    benchmarks/time_step_convergence.py), unless --time-step says otherwise; --json reports the step."""
+    from diagrams.cli import main
+    from systems.checkpoint import save_checkpoint
+    from systems.networks import make_networks
+
+    checkpoint = save_checkpoint(tmp_path / "fine.pt", make_networks("moral_blind", 0),
+                                 config={"env": {"simulation": {"time_step": 0.002}}})
+    for extra, expected in (([], 0.002), (["--time-step", "0.0025"], 0.0025)):
+        assert main(["simulate", "--checkpoint", str(checkpoint), "--seconds", "0.2", "--json", *extra]) == 0
+        result = json.loads(capsys.readouterr().out)
+        assert result["time_step"] == expected and result["simulated_seconds"] == pytest.approx(0.2)
+    assert main(["simulate", "--standing", "--seconds", "0.1", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["time_step"] == 0.005

@@ -224,6 +224,25 @@ def test_cli_evaluate_json(hold_pose, tmp_path, capsys):
     assert json.loads((out / "results.json").read_text())["config"]["time_step"] == 0.0025
 
 
+def test_cli_evaluate_runs_at_the_step_the_checkpoint_trained_at(hold_pose, tmp_path, capsys):
+    """Without --time-step, the checkpoint's env.simulation.time_step; with it, the flag's; a checkpoint
+    whose config records none (hold_pose), SegmentSettings' 5 ms."""
+    from systems.checkpoint import checkpoint_time_step, load_checkpoint
+
+    networks, _, _ = load_checkpoint(hold_pose)
+    fine = save_checkpoint(tmp_path / "fine.pt", networks, config={"env": {"simulation": {"time_step": 0.002}}})
+    assert checkpoint_time_step(fine) == 0.002 and checkpoint_time_step(hold_pose) is None
+    for checkpoint, extra, expected in ((fine, [], 0.002), (fine, ["--time-step", "0.005"], 0.005),
+                                        (hold_pose, [], 0.005)):
+        out = tmp_path / f"eval_{expected}_{len(extra)}"
+        assert main(["evaluate", "--checkpoint", str(checkpoint), "--protocol", "success", "--robots", "a1",
+                     "--out", str(out), "--segments", "1", "--seconds", "0.2", "--workers", "1", "--json",
+                     *extra]) == 0
+        capsys.readouterr()
+        assert json.loads((out / "results.json").read_text())["config"]["time_step"] == expected
+        assert f"at a {1000 * expected:g} ms physics step" in (out / "report.md").read_text()
+
+
 @pytest.mark.parametrize("extra, message", [
     (["--range-fraction", "1.5"], "range_fraction"), (["--stair-heights", "0.1"], "--stair-heights"),
     (["--robots", "spot"], "unknown robot"), (["--workers", "0"], "--workers"),

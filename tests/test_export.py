@@ -16,9 +16,11 @@ from training.export import export_run, lineage
 from training.runner import Runner
 
 
-def _tiny(name, **runner):
+def _tiny(name, time_step=None, **runner):
     c = named_config("smoke")
     env = dataclasses.replace(c.env, robots=["a1"], terrain_kinds=["flat"])
+    if time_step is not None:
+        env = dataclasses.replace(env, simulation=dataclasses.replace(env.simulation, time_step=time_step))
     r = dataclasses.replace(c.runner, **{"num_envs": 2, "steps_per_env": 8, "workers": 1, "iterations": 2,
                                          "tensorboard": False, **runner})
     return dataclasses.replace(c, name=name, env=env, runner=r)
@@ -26,12 +28,13 @@ def _tiny(name, **runner):
 
 @pytest.fixture(scope="module")
 def two_stage_run(tmp_path_factory):
-    """Stage 1: 2 iterations; stage 2: 3 iterations started from stage 1's iteration-1 checkpoint."""
+    """Stage 1: 2 iterations; stage 2: 3 iterations at a 2.5 ms physics step started from stage 1's
+    iteration-1 checkpoint."""
     root = tmp_path_factory.mktemp("runs")
     with Runner(_tiny("stage_one"), root / "one", log=lambda m: None) as runner:
         runner.train()
     init = str(root / "one" / "checkpoints" / "model_000001.pt")
-    with Runner(_tiny("stage_two", iterations=3, init_checkpoint=init, mean_probe_every=2, mean_probe_envs=1,
+    with Runner(_tiny("stage_two", time_step=0.0025, iterations=3, init_checkpoint=init, mean_probe_every=2, mean_probe_envs=1,
                       mean_probe_seconds=0.1), root / "two", log=lambda m: None) as runner:
         runner.train()
     return root
@@ -96,9 +99,11 @@ def test_export_with_the_standard_evaluations(two_stage_run, tmp_path, capsys):
         results = json.loads((destination / "evaluation" / name / "results.json").read_text())
         assert results["checkpoint"] == str(destination / "policy.pt")
         assert f"### {name}:" in readme
+        # Evaluated in the physics the controller trained in (stage two's 2.5 ms), not the 5 ms default.
+        assert results["config"]["time_step"] == 0.0025
     assert json.loads((destination / "evaluation" / "success_80" / "results.json").read_text())[
         "config"]["range_fraction"] == 0.8
-    assert "| laikago (unseen) |" in readme
+    assert "| laikago (unseen) |" in readme and "a 2.5 ms physics step" in readme
     # The exporter's verdict is at the top and survives the evaluations' rewrite of the README.
     assert "**Status:** partial: a test run" in readme.split("## How it was trained")[0]
     # 0.3 s segments never pass the 1 s settle time: no settled samples, so no settled table.

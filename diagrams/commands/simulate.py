@@ -42,7 +42,9 @@ def register(subparsers) -> None:
                         "(the training distribution, resampled every 4 s, seeded) or a YAML command schedule")
     p.add_argument("--standing", action="store_true",
                    help="no learned controller: hold the nominal pose with the joint PD")
-    p.add_argument("--time-step", type=float, default=0.005, help="physics step in s (default 0.005)")
+    p.add_argument("--time-step", type=float, default=None,
+                   help="physics step in s (default: the step the controller's checkpoint trained at, "
+                        "else 0.005)")
     p.add_argument("--meshcat", action="store_true", help="show the run in a Meshcat viewer (prints its URL)")
     p.add_argument("--html", type=Path, default=None, metavar="FILE",
                    help="write a self-contained Meshcat HTML replay of the run")
@@ -93,6 +95,19 @@ def choose_controller(args):
                         "pose with the joint PD. --checkpoint PATH runs a controller through the demo commands")
 
 
+def controller_time_step(variant_name, checkpoint) -> float:
+    """The physics step to run a controller at: the one its checkpoint (or the shipped one
+    `ppal simulate` falls back to) trained at, else SimulationConfig's default."""
+    from diagrams.default_controller import shipped_checkpoint
+    from diagrams.simulation import SimulationConfig
+    from systems.checkpoint import checkpoint_time_step
+
+    if checkpoint is None and variant_name is not None and shipped_checkpoint(variant_name).exists():
+        checkpoint = shipped_checkpoint(variant_name)
+    step = checkpoint_time_step(checkpoint) if checkpoint is not None else None
+    return SimulationConfig().time_step if step is None else step
+
+
 def command_schedule_for(commands: str):
     """The CommandSchedule of --commands, or None for the random training distribution."""
     from diagrams.command_schedule import DEMO_SCHEDULE, load_schedule
@@ -137,7 +152,8 @@ def run(args) -> int:
     if not seconds > 0:
         raise ValueError(f"--seconds: must be > 0, got {seconds}")
     morphology = resolve_morphology(args.robot, args.sample, args.seed)
-    config = SimulationConfig(time_step=args.time_step, control_period=max(0.01, args.time_step))
+    time_step = args.time_step if args.time_step is not None else controller_time_step(variant_name, checkpoint)
+    config = SimulationConfig(time_step=time_step, control_period=max(0.01, time_step))
     meshcat = None
     if args.meshcat or args.html:
         from pydrake.geometry import StartMeshcat
@@ -184,6 +200,7 @@ def run(args) -> int:
         "commands": None if variant_name is None else args.commands,
         "seed": args.seed,
         "sample": args.sample,
+        "time_step": config.time_step,
         "simulated_seconds": stats.simulated_seconds,
         "wall_seconds": stats.wall_seconds,
         "real_time_factor": stats.real_time_factor,

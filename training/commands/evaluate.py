@@ -45,8 +45,8 @@ def register(subparsers) -> None:
                    help="fraction of the training command ranges (default 1; sweep 0.8)")
     p.add_argument("--seed", type=int, default=None, help="base seed (default 0)")
     p.add_argument("--time-step", type=float, default=None,
-                   help="physics step, s (default 0.005, what training uses); a finer one (0.001) checks that a "
-                        "gait is not a property of the step (benchmarks/time_step_convergence.py)")
+                   help="physics step, s (default: the step the checkpoint trained at, else 0.005); another one "
+                        "checks that a gait is not a property of the step (benchmarks/time_step_convergence.py)")
     p.add_argument("--sweep", default=None, help="sweep: which of mass,push,friction (default all)")
     p.add_argument("--mass-fractions", default=None, help="sweep: added base mass as fractions of the base mass")
     p.add_argument("--push-speeds", default=None, help="sweep: push velocity kicks, m/s")
@@ -99,6 +99,7 @@ def _read_config(path: Path) -> dict:
 
 
 def run(args) -> int:
+    from systems.checkpoint import checkpoint_time_step
     from training.evaluation import evaluate, protocol_config, write_evaluation
 
     if not args.checkpoint.exists():
@@ -106,7 +107,11 @@ def run(args) -> int:
     workers = (os.cpu_count() or 1) if args.workers is None else args.workers
     if workers < 1:
         raise ValueError(f"--workers: must be >= 1, got {workers}")
-    config = protocol_config(args.protocol, **_overrides(args))
+    overrides = _overrides(args)
+    step = checkpoint_time_step(args.checkpoint)
+    if "time_step" not in overrides and step is not None:  # the physics the controller trained in
+        overrides["time_step"] = step
+    config = protocol_config(args.protocol, **overrides)
     robots = None if args.robots is None else _names(args.robots)
     evaluation = evaluate(args.protocol, args.checkpoint, robots, config, workers=workers,
                           progress=not (args.no_progress or args.json))

@@ -50,7 +50,8 @@ class SegmentSettings:
     check_period: float = 0.02
     """Seconds between monitor checks (and tracking samples)."""
     time_step: float = 0.005
-    """Physics step, s."""
+    """Physics step, s (`ppal evaluate` and `ppal export --evaluate` set the step the checkpoint trained
+    at, where its config records one)."""
 
     def shared_settings(self) -> dict:
         """These fields, as keyword arguments for a SegmentRecipe."""
