@@ -3,7 +3,11 @@
 Commands are uniform in [-r v_x_max, r v_x_max] x [-r v_y_max, r v_y_max] x
 [-r w_max, r w_max] (the paper: 1.0 m/s, 0.75 m/s, 1.5 rad/s; r = range_fraction,
 0.8 in the robustness sweeps); with probability `zero_fraction` the command is
-exactly zero (standing still must be learned too). A new command is drawn at
+exactly zero (standing still must be learned too), and with probability `turn_fraction` (ours, 0
+by default) a turn in place: the linear part zero, the yaw rate uniform as before. Uniform draws
+make turns in place rare (|v| < 0.1 m/s in about 2 % of them at 80 % of the ranges), and a policy
+can then learn to turn only while walking; legged_gym gets such turns by zeroing linear commands
+under 0.2 m/s. A new command is drawn at
 initialisation and every `resample_period` (4 s). Draw k uses
 ``numpy.random.default_rng([seed, k])``: seed and k live in the Context, so a
 Context reset replays the same commands and `SetSeed` re-seeds an episode.
@@ -30,6 +34,9 @@ class CommandRanges:
     """Fraction of the ranges used, in (0, 1] (0.8 for the robustness sweeps)."""
     zero_fraction: float = 0.1
     """Probability of a zero command, in [0, 1]."""
+    turn_fraction: float = 0.0
+    """Probability of a turn in place (zero linear command, yaw rate uniform over its range), in
+    [0, 1 - zero_fraction]; ours, 0 (the paper's uniform commands) by default."""
     resample_period: float = 4.0
     """Seconds between commands (> 0)."""
 
@@ -42,6 +49,9 @@ class CommandRanges:
             raise ValueError(f"range_fraction: must be in (0, 1], got {self.range_fraction!r}")
         if not (0 <= self.zero_fraction <= 1):
             raise ValueError(f"zero_fraction: must be in [0, 1], got {self.zero_fraction!r}")
+        if not (0 <= self.turn_fraction <= 1 - self.zero_fraction):
+            raise ValueError(f"turn_fraction: must be in [0, 1 - zero_fraction] = [0, {1 - self.zero_fraction:g}], "
+                             f"got {self.turn_fraction!r}")
 
     @property
     def limits(self) -> np.ndarray:
@@ -51,9 +61,13 @@ class CommandRanges:
 def draw_command(ranges: CommandRanges, seed: int, k: int) -> np.ndarray:
     """Command number `k` of the stream seeded by `seed`."""
     rng = np.random.default_rng([int(seed), int(k)])
-    if rng.uniform() < ranges.zero_fraction:
+    kind = rng.uniform()  # one draw picks zero / turn in place / uniform, so turn_fraction 0 replays old streams
+    if kind < ranges.zero_fraction:
         return np.zeros(3)
-    return rng.uniform(-ranges.limits, ranges.limits)
+    command = rng.uniform(-ranges.limits, ranges.limits)
+    if kind < ranges.zero_fraction + ranges.turn_fraction:
+        command[:2] = 0.0
+    return command
 
 
 class VelocityCommandSource(LeafSystem):

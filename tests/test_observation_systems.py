@@ -73,6 +73,22 @@ def test_history_sizes():
         ObservationHistory(QN[:11])
 
 
+def test_command_ranges_turn_fraction_adds_turns_in_place_and_keeps_the_other_draws():
+    """turn_fraction p: about p of the draws turn in place (linear part exactly zero, yaw over its whole
+    range); every draw that is not such a turn is the draw without it, so the streams of runs and
+    evaluations with p = 0 are unchanged."""
+    plain, turns = CommandRanges(zero_fraction=0.1), CommandRanges(zero_fraction=0.1, turn_fraction=0.2)
+    a = np.array([draw_command(plain, 3, k) for k in range(4000)])
+    b = np.array([draw_command(turns, 3, k) for k in range(4000)])
+    in_place = np.all(b[:, :2] == 0, axis=1) & (b[:, 2] != 0)
+    assert abs(in_place.mean() - 0.2) < 0.03 and np.abs(b[in_place, 2]).max() > 1.4
+    np.testing.assert_array_equal(a[~in_place], b[~in_place])
+    np.testing.assert_array_equal(a[in_place, 2], b[in_place, 2])  # the same yaw rates, linear part zeroed
+    for bad in (-0.1, 0.95):
+        with pytest.raises(ValueError, match=r"turn_fraction: must be in \[0, 1 - zero_fraction\] = \[0, 0.9\]"):
+            CommandRanges(zero_fraction=0.1, turn_fraction=bad)
+
+
 def test_command_ranges_zero_fraction_and_resampling():
     ranges = CommandRanges(zero_fraction=0.2)
     draws = np.array([draw_command(ranges, 11, k) for k in range(4000)])
