@@ -18,6 +18,14 @@ def shipped_checkpoint(variant_name: str) -> Path:
     return CHECKPOINTS_DIR / variant_name / "policy.pt"
 
 
+def resolved_checkpoint(variant_name: str, checkpoint=None, use_shipped: bool = True):
+    """The checkpoint the rule picks: `checkpoint`, else the shipped one where it exists (and
+    `use_shipped`), else None (fresh networks)."""
+    if checkpoint is None and use_shipped and shipped_checkpoint(variant_name).exists():
+        return shipped_checkpoint(variant_name)
+    return checkpoint
+
+
 def resolve_networks(variant_name: str, checkpoint=None, seed: int = 0, command: str = "ppal",
                      use_shipped: bool = True):
     """(networks, description) for `variant_name`: see the module docstring for the order.
@@ -30,8 +38,7 @@ def resolve_networks(variant_name: str, checkpoint=None, seed: int = 0, command:
     from systems.variants import variant
 
     variant(variant_name)  # unknown names list the known ones
-    if checkpoint is None and use_shipped and shipped_checkpoint(variant_name).exists():
-        checkpoint = shipped_checkpoint(variant_name)
+    checkpoint = resolved_checkpoint(variant_name, checkpoint, use_shipped)
     if checkpoint is None:
         print(f"{command}: no --checkpoint: {variant_name} runs freshly initialised (untrained) networks "
               f"(seed {seed})", file=sys.stderr)

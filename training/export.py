@@ -307,9 +307,8 @@ def evaluate_shipped(destination, segments: int | None = None, seconds: float | 
     """Run :func:`evaluations_for` on destination/policy.pt into destination/evaluation/<name>/ and
     rewrite the README with their tables; `segments`/`seconds` shrink them (tests, quick looks).
     Returns name -> rows."""
-    from training.evaluation import evaluate, protocol_config, write_evaluation
-
     from systems.checkpoint import checkpoint_time_step
+    from training.evaluation import evaluate, protocol_config, write_evaluation
 
     destination = Path(destination)
     workers = (os.cpu_count() or 1) if workers is None else int(workers)

@@ -98,12 +98,12 @@ def choose_controller(args):
 def controller_time_step(variant_name, checkpoint) -> float:
     """The physics step to run a controller at: the one its checkpoint (or the shipped one
     `ppal simulate` falls back to) trained at, else SimulationConfig's default."""
-    from diagrams.default_controller import shipped_checkpoint
+    from diagrams.default_controller import resolved_checkpoint
     from diagrams.simulation import SimulationConfig
     from systems.checkpoint import checkpoint_time_step
 
-    if checkpoint is None and variant_name is not None and shipped_checkpoint(variant_name).exists():
-        checkpoint = shipped_checkpoint(variant_name)
+    if variant_name is not None:
+        checkpoint = resolved_checkpoint(variant_name, checkpoint)
     step = checkpoint_time_step(checkpoint) if checkpoint is not None else None
     return SimulationConfig().time_step if step is None else step
 
