@@ -32,7 +32,7 @@ def _evaluation_section(destination: Path) -> list[str]:
         lines += [f"### {name}: `{results['protocol']}`", "",
                   (f"{c['segments']} segment(s) of {c['segment_seconds']:g} s per row, commands over "
                   f"{100 * c['range_fraction']:g} % of the training ranges, resampled every "
-                  f"{c['resample_period']:g} s, a {1000 * c.get('time_step', 0.005):g} ms physics step; "
+                  f"{c['resample_period']:g} s, a {1000 * c['time_step']:g} ms physics step; "
                   f"report: [evaluation/{name}/report.md](evaluation/{name}/report.md)"), "",
                   "| robot | " + ("terrain | payload kg | " if results["protocol"] == "tracking" else "")
                   + "SR* [95 % CI] | falls | v_x | v_y | v_θ | e_x | e_y | e_z |",

@@ -168,7 +168,7 @@ def _stairs_table(controllers: list[ShippedResults]) -> list[str]:
 
 def _steps_note(controller: ShippedResults) -> str:
     """The physics step(s) its reports were simulated at: a gait can depend on it."""
-    steps = sorted({r["config"]["time_step"] for r in controller.results.values() if "time_step" in r.get("config", {})})
+    steps = sorted({r["config"]["time_step"] for r in controller.results.values()})
     return (", evaluated at a " + " / ".join(f"{1000 * x:g}" for x in steps) + " ms physics step") if steps else ""
 
 
