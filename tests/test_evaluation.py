@@ -209,7 +209,9 @@ def test_bad_protocol_config_names_the_field(protocol, field, value):
 
 def test_bad_recipe_names_the_field():
     with pytest.raises(ValueError, match="terrain"):
-        SegmentRecipe(checkpoint="x", robot="a1", seed=0, terrain="lava")
+        SegmentRecipe(checkpoint="x", robot="a1", seed=0, terrain="lava", time_step=0.005)
+    with pytest.raises(ValueError, match="time_step"):  # a recipe carries the resolved step
+        SegmentRecipe(checkpoint="x", robot="a1", seed=0)
 
 
 def test_cli_evaluate_json(hold_pose, tmp_path, capsys):
@@ -241,6 +243,11 @@ def test_cli_evaluate_runs_at_the_step_the_checkpoint_trained_at(hold_pose, tmp_
         capsys.readouterr()
         assert json.loads((out / "results.json").read_text())["config"]["time_step"] == expected
         assert f"at a {1000 * expected:g} ms physics step" in (out / "report.md").read_text()
+    # Python callers of evaluate() and build_recipes() get the same default as the command.
+    config = protocol_config("success", segments=1, segment_seconds=0.2)
+    assert config.time_step is None
+    assert evaluate("success", fine, ["a1"], config, progress=False).config.time_step == 0.002
+    assert {r.time_step for r in build_recipes("success", config, str(hold_pose), ["a1"])} == {0.005}
 
 
 @pytest.mark.parametrize("extra, message", [

@@ -307,17 +307,13 @@ def evaluate_shipped(destination, segments: int | None = None, seconds: float | 
     """Run :func:`evaluations_for` on destination/policy.pt into destination/evaluation/<name>/ and
     rewrite the README with their tables; `segments`/`seconds` shrink them (tests, quick looks).
     Returns name -> rows."""
-    from systems.checkpoint import checkpoint_time_step
     from training.evaluation import evaluate, protocol_config, write_evaluation
 
     destination = Path(destination)
     workers = (os.cpu_count() or 1) if workers is None else int(workers)
-    step = checkpoint_time_step(destination / "policy.pt")  # evaluated in the physics it trained in
     out = {}
     for name, (protocol, overrides) in evaluations_for(destination, terrain).items():
         fields = dict(overrides)
-        if step is not None:
-            fields["time_step"] = step
         if segments is not None:
             fields["segments"] = int(segments)
         if seconds is not None:

@@ -99,7 +99,6 @@ def _read_config(path: Path) -> dict:
 
 
 def run(args) -> int:
-    from systems.checkpoint import checkpoint_time_step
     from training.evaluation import evaluate, protocol_config, write_evaluation
 
     if not args.checkpoint.exists():
@@ -108,9 +107,6 @@ def run(args) -> int:
     if workers < 1:
         raise ValueError(f"--workers: must be >= 1, got {workers}")
     overrides = _overrides(args)
-    step = checkpoint_time_step(args.checkpoint)
-    if "time_step" not in overrides and step is not None:  # the physics the controller trained in
-        overrides["time_step"] = step
     config = protocol_config(args.protocol, **overrides)
     robots = None if args.robots is None else _names(args.robots)
     evaluation = evaluate(args.protocol, args.checkpoint, robots, config, workers=workers,

@@ -19,6 +19,7 @@ from training.evaluation.protocols import (
     build_recipes,
     protocol_config,
     segment_seed,
+    with_checkpoint_time_step,
 )
 from training.evaluation.report import write_evaluation
 from training.evaluation.run import Evaluation, evaluate
@@ -28,5 +29,5 @@ __all__ = [
     "DEFAULT_ROBOTS", "PROTOCOLS", "Evaluation", "ProtocolConfig", "SegmentRecipe", "SegmentResult",
     "StairsGridConfig", "SuccessConfig", "SuccessCriterion", "SweepConfig", "TrackingConfig", "add_payload",
     "aggregate", "build_recipes", "evaluate", "judge_tracking", "protocol_config", "run_recipes", "run_segment",
-    "segment_seed", "write_evaluation",
+    "segment_seed", "with_checkpoint_time_step", "write_evaluation",
 ]

@@ -62,8 +62,10 @@ class ProtocolConfig(SegmentSettings):
     def __post_init__(self):
         if not (isinstance(self.segments, int) and self.segments >= 1):
             raise ValueError(f"segments: must be an integer >= 1, got {self.segments!r}")
-        for name in ("segment_seconds", "resample_period", "check_period", "time_step"):
+        for name in ("segment_seconds", "resample_period", "check_period"):
             _positive(name, getattr(self, name))
+        if self.time_step is not None:
+            _positive("time_step", self.time_step)
         if not (0 < self.range_fraction <= 1):
             raise ValueError(f"range_fraction: must be in (0, 1], got {self.range_fraction!r}")
         if not (0 <= self.zero_fraction <= 1):
@@ -198,10 +200,24 @@ def _check_robots(robots) -> list[str]:
     return robots
 
 
+def with_checkpoint_time_step(config: ProtocolConfig, checkpoint) -> ProtocolConfig:
+    """`config` with its time_step resolved: as given, else the step `checkpoint` trained at, else
+    SimulationConfig's default (a checkpoint saved outside a training run records none)."""
+    if config.time_step is not None:
+        return config
+    from diagrams.simulation import SimulationConfig
+    from systems.checkpoint import checkpoint_time_step
+
+    step = checkpoint_time_step(checkpoint)
+    return dataclasses.replace(config, time_step=SimulationConfig().time_step if step is None else step)
+
+
 def build_recipes(protocol: str, config: ProtocolConfig, checkpoint: str, robots) -> list[SegmentRecipe]:
-    """Every segment recipe of `protocol` for `robots`, in a fixed order."""
+    """Every segment recipe of `protocol` for `robots`, in a fixed order (a time_step of None
+    resolved by :func:`with_checkpoint_time_step`)."""
     if not isinstance(config, CONFIG_TYPES.get(protocol, type(None))):
         raise ValueError(f"config: {protocol} needs a {CONFIG_TYPES[protocol].__name__}, got {type(config).__name__}")
+    config = with_checkpoint_time_step(config, checkpoint)
     robots = _check_robots(robots)
     common = dict(checkpoint=str(checkpoint), seconds=config.segment_seconds, **config.shared_settings())
     common["heightmap_noise"] = list(config.heightmap_noise)

@@ -12,6 +12,7 @@ from training.evaluation.protocols import (
     aggregate,
     build_recipes,
     protocol_config,
+    with_checkpoint_time_step,
 )
 from training.evaluation.segment import SegmentResult
 
@@ -31,12 +32,14 @@ class Evaluation:
 
 def evaluate(protocol: str, checkpoint, robots=None, config: ProtocolConfig | None = None, workers: int = 1,
              progress: bool = True) -> Evaluation:
-    """Run `protocol` for the controller in `checkpoint` on `robots` (default: the protocol's)."""
+    """Run `protocol` for the controller in `checkpoint` on `robots` (default: the protocol's), at
+    config's physics step, by default the one the checkpoint trained at."""
     from systems.checkpoint import load_checkpoint
 
     config = protocol_config(protocol) if config is None else config
     checkpoint = Path(checkpoint)
     networks, _, _ = load_checkpoint(checkpoint)  # refuses a bad checkpoint before any worker starts
+    config = with_checkpoint_time_step(config, checkpoint)  # the report names the step it ran at
     robots = list(DEFAULT_ROBOTS[protocol] if robots is None else robots)
     recipes = build_recipes(protocol, config, str(checkpoint), robots)
     results = run_recipes(recipes, workers=workers, progress=progress, description=f"evaluate {protocol}")

@@ -49,9 +49,11 @@ class SegmentSettings:
     """The success criterion."""
     check_period: float = 0.02
     """Seconds between monitor checks (and tracking samples)."""
-    time_step: float = 0.005
-    """Physics step, s (`ppal evaluate` and `ppal export --evaluate` set the step the checkpoint trained
-    at, where its config records one)."""
+    time_step: float | None = None
+    """Physics step, s; None: the step the checkpoint trained at (its config's
+    env.simulation.time_step), else SimulationConfig's 5 ms. A gait can depend on the step (the 5 ms
+    gaits of benchmarks/time_step_convergence.py do not walk at 1 ms), so a controller is judged in
+    the physics it learned in unless a step is asked for."""
 
     def shared_settings(self) -> dict:
         """These fields, as keyword arguments for a SegmentRecipe."""
@@ -90,6 +92,9 @@ class SegmentRecipe(SegmentSettings):
     """Protocol labels (robot, condition, value, ...) copied to the result."""
 
     def __post_init__(self):
+        if self.time_step is None:
+            raise ValueError("time_step: a recipe needs the physics step itself, > 0 s (build_recipes resolves "
+                             "a protocol's None to the checkpoint's step), got None")
         for name in ("seconds", "push_period", "resample_period", "check_period", "time_step"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
