@@ -1,5 +1,6 @@
-# MorAL+ on the paper's terrain mix (issue 8): from the shipped flat-ground controller
-# (checkpoints/moral_plus/policy.pt, stage 12 of moral_plus_flat), the four terrain families at the
+# MorAL+ on the paper's terrain mix (issue 8): from the 5 ms flat-ground controller shipped until the
+# 1 ms MorAL+ replaced it (stage 12 of moral_plus_flat, iteration 311: the same weights as that
+# checkpoints/moral_plus/policy.pt), the four terrain families at the
 # paper's lottery (flat 10 %, slope / stairs / hilly 30 % each) under the adaptive terrain curriculum
 # (every configuration starts at SR 0.1: low slopes, few low steps), the full command ranges.
 # Why from the flat controller: on this 2-core VM (about 5 M samples per hour) a from-scratch run
@@ -17,7 +18,7 @@ runner:
   steps_per_env: 32
   workers: 2
   action_std: 0.15
-  init_checkpoint: checkpoints/moral_plus/policy.pt
+  init_checkpoint: checkpoints/in_progress/moral_plus_flat_12/checkpoints/model_000311.pt
   checkpoint_every: 5
   keep_checkpoints: 3
   iterations: 3000

@@ -56,7 +56,7 @@ runner:
   learn_action_std: false
   worker_timeout_s: 900.0
   max_worker_restarts: 20
-  init_checkpoint: checkpoints/moral_plus/policy.pt
+  init_checkpoint: checkpoints/in_progress/moral_plus_flat_12/checkpoints/model_000311.pt
   tensorboard: true
   progress: true
   mean_probe_every: 20
