@@ -40,12 +40,13 @@ class SimulationConfig:
     """Physics settings of a simulation Diagram."""
 
     time_step: float = 0.005
-    """Physics step of the discrete plant, s (0 < time_step <= 0.02). Every shipped controller trained
-    at this 5 ms; the MorAL+ and PPAL gaits stop walking at 1-2 ms, i.e. they depend on this step's
-    numerics, while MorAL's and MorAL_blind's do not, nor do the gaits trained at 1 ms
-    (checkpoints/in_progress/moral_plus_1ms_*; benchmarks/time_step_convergence.py). A
-    checkpoint records the step it trained at (its config's env.simulation.time_step), and `ppal
-    simulate`, `ppal evaluate` and `ppal export --evaluate` run it there unless told otherwise
+    """Physics step of the discrete plant, s (0 < time_step <= 0.02). The shipped MorAL_blind, MorAL
+    and PPAL trained at this 5 ms, the shipped MorAL+ at 1 ms, and the named training configs
+    (training/configs/{moral,moral_blind,moral_plus,ppal}.yaml) train at 1 ms: the 5 ms MorAL+ and
+    PPAL gaits stop walking at 1-2 ms, i.e. they depend on this step's numerics, while MorAL's,
+    MorAL_blind's and the 1 ms MorAL+'s do not (benchmarks/time_step_convergence.py). A checkpoint
+    records the step it trained at (its config's env.simulation.time_step), and `ppal simulate`,
+    `ppal evaluate` and `ppal export --evaluate` run it there unless told otherwise
     (systems/checkpoint.py:checkpoint_time_step)."""
     control_period: float = 0.01
     """Controller period, s (100 Hz in the paper); a multiple of time_step."""

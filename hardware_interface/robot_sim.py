@@ -31,8 +31,11 @@ from systems.heightmap_sensor import HeightmapSensor, HeightmapSensorConfig
 class RobotSimConfig:
     """The simulated robot's physics and driver settings."""
 
-    time_step: float = 0.005
-    """Physics step, s (the driver's PD runs at this rate)."""
+    time_step: float = 0.001
+    """Physics step, s (the driver's PD runs at this rate). 1 ms, finer than SimulationConfig's 5 ms:
+    the rehearsal stands in for a robot, and a gait that walks only at a coarse step (the 5 ms MorAL+
+    and PPAL gaits, docs/training.md) should fail here rather than on the robot; the shipped MorAL+
+    trained at 1 ms."""
     state_period: float = 0.01
     """Robot state publish period, s (a multiple of time_step)."""
     command_timeout: float = 0.1

@@ -58,6 +58,15 @@ def test_reports_run_with_other_settings_are_flagged_and_missing_ones_shown(tmp_
     page = comparison_markdown([load_shipped(tmp_path / d.name) for d in SHIPPED])
     assert "**Not comparable as they stand:** the `success` reports differ in segments." in page
     assert "| MorAL+ | not evaluated |" in page
+    # A controller evaluated at another physics step is its own setting: said once, not flagged per table.
+    for name in ("success_80", "tracking_flat"):
+        path = tmp_path / SHIPPED[0].name / "evaluation" / name / "results.json"
+        data = json.loads(path.read_text())
+        data["config"]["time_step"] = 0.0025
+        path.write_text(json.dumps(data))
+    page = comparison_markdown([load_shipped(tmp_path / d.name) for d in SHIPPED])
+    assert "differ in time_step" not in page and "evaluated at the physics step it trained at" in page
+    assert "evaluated at a 2.5 / 5 ms physics step" in page
 
 
 def test_bad_directories_are_refused_with_the_field_named(tmp_path, capsys):

@@ -52,6 +52,7 @@ def test_shipped_configs_load_with_the_papers_numbers():
         assert c.robot_curriculum.particle_filter.num_particles == 30
         assert c.terrain_curriculum.particle_filter.num_particles == 12
         assert c.terrain_curriculum.sampling_range.initial == 0.1
+        assert c.env.simulation.time_step == 0.001  # fresh training at 1 ms (a departure: see the configs)
     assert named_config("moral").env.robots == ["a1"]
     assert named_config("ppal").env.robots == ["a1", "aliengo", "anymal_b", "anymal_c"]
 

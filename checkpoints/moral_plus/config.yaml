@@ -1,4 +1,4 @@
-name: moral_plus_flat_12
+name: moral_plus_1ms_std01
 env:
   variant: moral_plus
   robots: [a1, aliengo, anymal_b, anymal_c]
@@ -6,7 +6,7 @@ env:
   episode_length_s: 20.0
   rebuild_period_s: 20.0
   simulation:
-    time_step: 0.005
+    time_step: 0.001
     control_period: 0.01
     contact_model: point
     discrete_contact_approximation: lagged
@@ -17,13 +17,16 @@ env:
     v_x_max: 1.0
     v_y_max: 0.75
     omega_z_max: 1.5
-    range_fraction: 1.0
+    range_fraction: 0.8
     zero_fraction: 0.1
+    turn_fraction: 0.1
     resample_period: 4.0
   joint_controller: plant_pd
   admission: true
   vectorized: true
   robots_per_plant: 2
+  terminate_on_posture: false
+  posture_min_height: 0.5
 ppo:
   gamma: 0.997
   lam: 0.95
@@ -41,7 +44,8 @@ ppo:
   max_grad_norm: 1.0
   estimator_beta: 0.04
   estimator_training: separate
-  estimator_learning_rate: 0.001
+  estimator_learning_rate: 0.0001
+  action_smoothness_coef: 0.0
 runner:
   num_envs: 512
   steps_per_env: 32
@@ -52,13 +56,19 @@ runner:
   seed: 0
   checkpoint_every: 5
   keep_checkpoints: 3
-  action_std: 0.2
+  action_std: 0.1
   learn_action_std: false
+  action_noise_correlation: 0.0
   worker_timeout_s: 900.0
   max_worker_restarts: 20
-  init_checkpoint: checkpoints/in_progress/moral_plus_distill/checkpoints/model_000006.pt
+  init_checkpoint: checkpoints/in_progress/moral_plus_1ms_turn/checkpoints/model_000094.pt
+  init_widen_actor: false
   tensorboard: true
-  progress: true
+  progress: false
+  mean_probe_every: 20
+  keep_best: true
+  mean_probe_envs: 48
+  mean_probe_seconds: 4.0
 rewards:
   lin_vel: 3.0
   ang_vel: 1.5
@@ -73,6 +83,9 @@ rewards:
   action_smoothness_2: -0.05
   foot_slip: -0.25
   air_time: 6.0
+  foot_clearance: 0.0
+  swing_height: 0.0
+  foot_clearance_height: 0.25
   termination: -0.2
   scale_by_dt: true
   only_positive_rewards: false

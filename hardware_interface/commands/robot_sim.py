@@ -23,7 +23,9 @@ def register(subparsers) -> None:
     p.add_argument("--terrain", default="flat", help="terrain kind: flat, slope, stairs or hilly (default flat)")
     p.add_argument("--terrain-sr", type=float, default=0.1, help="terrain sampling range in (0, 1] (default 0.1)")
     p.add_argument("--seed", type=int, default=0, help="seed of the terrain and the scan noise (default 0)")
-    p.add_argument("--time-step", type=float, default=0.005, help="physics step in s (default 0.005)")
+    p.add_argument("--time-step", type=float, default=0.001,
+                   help="physics step in s (default 0.001: a robot's physics is not a coarse step's; the shipped "
+                        "MorAL+ trained at 1 ms, and the 5 ms PPAL gait stands still here, as it may on a robot)")
     p.add_argument("--heightmap", action="store_true", help="also publish the noisy height scan (for ppal)")
     p.add_argument("--realtime-rate", type=float, default=1.0,
                    help="simulated seconds per wall second (default 1: like a robot)")

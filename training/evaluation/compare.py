@@ -98,10 +98,16 @@ def _sr(row) -> str:
     return f"{row['sr']:.2f} [{row['sr_low']:.2f}, {row['sr_high']:.2f}]"
 
 
+# Settings that belong to the controller, not the protocol: each controller is evaluated at the physics step
+# it trained at (a gait can depend on it), which the page's header states per controller (_steps_note).
+CONTROLLER_SETTINGS = ("time_step",)
+
+
 def _settings_note(controllers: list[ShippedResults], name: str) -> list[str]:
     """A line naming the protocol settings that differ between the controllers' `name` reports, if any."""
     configs = [c.results[name]["config"] for c in controllers if name in c.results]
-    keys = sorted({k for cfg in configs for k in cfg if any(cfg.get(k) != o.get(k) for o in configs)})
+    keys = sorted({k for cfg in configs for k in cfg if k not in CONTROLLER_SETTINGS
+                   and any(cfg.get(k) != o.get(k) for o in configs)})
     return [f"**Not comparable as they stand:** the `{name}` reports differ in {', '.join(keys)}.", ""] if keys else []
 
 
@@ -172,6 +178,16 @@ def _steps_note(controller: ShippedResults) -> str:
     return (", evaluated at a " + " / ".join(f"{1000 * x:g}" for x in steps) + " ms physics step") if steps else ""
 
 
+def _step_paragraph(controllers: list[ShippedResults]) -> list[str]:
+    """Where the controllers were evaluated at different physics steps, a paragraph saying so (and why)."""
+    steps = {r["config"]["time_step"] for c in controllers for r in c.results.values()}
+    if len(steps) < 2:
+        return []
+    return [("Each controller is evaluated at the physics step it trained at (its checkpoint's config records "
+             "it), so the rows compare controllers each in its own simulation; a gait can depend on the step "
+             "(docs/training.md), which is why none is run at another's."), ""]
+
+
 def comparison_markdown(controllers: list[ShippedResults]) -> str:
     """The comparison page for `controllers` (in the order given)."""
     sources = [f"- {c.label}: `{c.directory.as_posix()}`"
@@ -183,7 +199,7 @@ def comparison_markdown(controllers: list[ShippedResults]) -> str:
              "`evaluation/*/results.json`, which `ppal export --evaluate` wrote with fixed protocol settings "
              "(training/export.py); nothing here is re-run or edited. RMSE in m/s (v_x, v_y, e_*) and rad/s (v_θ) "
              "over every sample, commands jumping every 4 s included; SR* and the success criterion: "
-             "docs/evaluation.md."), "", *sources, "",
+             "docs/evaluation.md."), "", *sources, "", *_step_paragraph(controllers),
              "## Command tracking and velocity estimation (the paper's hardware tables, here in simulation)", "",
              ("15 segments of 20 s per row, full command ranges; rough ground is hills at SR 0.3. The paper's "
              "numbers are ANYmal hardware under 5 min of operator commands, so they are a reference, not the "
