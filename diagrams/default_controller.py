@@ -26,6 +26,17 @@ def resolved_checkpoint(variant_name: str, checkpoint=None, use_shipped: bool = 
     return checkpoint
 
 
+def trained_time_step(checkpoint=None) -> float:
+    """The physics step (s) to run `checkpoint`'s controller at: the one it trained at (its config's
+    env.simulation.time_step), else SimulationConfig's default (no checkpoint, or one that records none).
+    One rule for `ppal simulate`, `ppal evaluate` and `ppal export --evaluate`."""
+    from diagrams.simulation import SimulationConfig
+    from systems.checkpoint import checkpoint_time_step
+
+    step = checkpoint_time_step(checkpoint) if checkpoint is not None else None
+    return SimulationConfig().time_step if step is None else step
+
+
 def resolve_networks(variant_name: str, checkpoint=None, seed: int = 0, command: str = "ppal",
                      use_shipped: bool = True):
     """(networks, description) for `variant_name`: see the module docstring for the order.

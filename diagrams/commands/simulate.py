@@ -98,14 +98,11 @@ def choose_controller(args):
 def controller_time_step(variant_name, checkpoint) -> float:
     """The physics step to run a controller at: the one its checkpoint (or the shipped one
     `ppal simulate` falls back to) trained at, else SimulationConfig's default."""
-    from diagrams.default_controller import resolved_checkpoint
-    from diagrams.simulation import SimulationConfig
-    from systems.checkpoint import checkpoint_time_step
+    from diagrams.default_controller import resolved_checkpoint, trained_time_step
 
     if variant_name is not None:
         checkpoint = resolved_checkpoint(variant_name, checkpoint)
-    step = checkpoint_time_step(checkpoint) if checkpoint is not None else None
-    return SimulationConfig().time_step if step is None else step
+    return trained_time_step(checkpoint)
 
 
 def command_schedule_for(commands: str):

@@ -23,9 +23,10 @@ def register(subparsers) -> None:
     p.add_argument("--terrain", default="flat", help="terrain kind: flat, slope, stairs or hilly (default flat)")
     p.add_argument("--terrain-sr", type=float, default=0.1, help="terrain sampling range in (0, 1] (default 0.1)")
     p.add_argument("--seed", type=int, default=0, help="seed of the terrain and the scan noise (default 0)")
-    p.add_argument("--time-step", type=float, default=0.001,
-                   help="physics step in s (default 0.001: a robot's physics is not a coarse step's; the shipped "
-                        "MorAL+ trained at 1 ms, and the 5 ms PPAL gait stands still here, as it may on a robot)")
+    p.add_argument("--time-step", type=float, default=None,
+                   help="physics step in s (default RobotSimConfig's 0.001: a robot's physics is not a coarse step's; "
+                        "the shipped MorAL+ trained at 1 ms, and the 5 ms PPAL gait stands still here, as it may on "
+                        "a robot)")
     p.add_argument("--heightmap", action="store_true", help="also publish the noisy height scan (for ppal)")
     p.add_argument("--realtime-rate", type=float, default=1.0,
                    help="simulated seconds per wall second (default 1: like a robot)")
@@ -49,7 +50,8 @@ def run(args) -> int:
     if not args.realtime_rate > 0:
         raise ValueError(f"--realtime-rate: must be > 0, got {args.realtime_rate}")
     morphology = resolve_morphology(args.robot, None, args.seed)
-    config = RobotSimConfig(time_step=args.time_step, state_period=max(0.01, args.time_step),
+    step = RobotSimConfig.time_step if args.time_step is None else args.time_step
+    config = RobotSimConfig(time_step=step, state_period=max(0.01, step),
                             publish_heightmap=args.heightmap)
     lcm = DrakeLcm(args.lcm_url)
     robot = make_robot_sim(morphology, lcm, make_terrain(args.terrain, sr=args.terrain_sr, seed=args.seed),

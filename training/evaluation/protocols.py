@@ -205,11 +205,9 @@ def with_checkpoint_time_step(config: ProtocolConfig, checkpoint) -> ProtocolCon
     SimulationConfig's default (a checkpoint saved outside a training run records none)."""
     if config.time_step is not None:
         return config
-    from diagrams.simulation import SimulationConfig
-    from systems.checkpoint import checkpoint_time_step
+    from diagrams.default_controller import trained_time_step
 
-    step = checkpoint_time_step(checkpoint)
-    return dataclasses.replace(config, time_step=SimulationConfig().time_step if step is None else step)
+    return dataclasses.replace(config, time_step=trained_time_step(checkpoint))
 
 
 def build_recipes(protocol: str, config: ProtocolConfig, checkpoint: str, robots) -> list[SegmentRecipe]:
