@@ -35,7 +35,7 @@ from training.config import (
     validate,
 )
 from training.runner import Runner
-from training.warm_start import can_widen, shares_networks
+from training.warm_start import can_widen, shares_actor, shares_networks
 from training.worker import RolloutRequest, RolloutWorker, WorkerSpec
 
 
@@ -70,7 +70,8 @@ def test_every_committed_stage_config_loads_and_starts_from_a_committed_checkpoi
         assert (ROOT / config.runner.init_checkpoint).is_file(), config.runner.init_checkpoint
         stored = checkpoint_variant(ROOT / config.runner.init_checkpoint)
         assert shares_networks(stored, config.env.variant) or (
-            config.runner.init_widen_actor and can_widen(stored, config.env.variant))
+            config.runner.init_widen_actor and can_widen(stored, config.env.variant)) or (
+            config.runner.init_fresh_critic and shares_actor(stored, config.env.variant))
 
 
 def test_config_yaml_round_trip_and_errors_name_the_field(tmp_path):

@@ -1,4 +1,5 @@
-"""PPAL's networks started from a blind-actor checkpoint (training/warm_start.py, runner.init_widen_actor)."""
+"""Runs started from another variant's checkpoint (training/warm_start.py): PPAL from a blind actor
+(runner.init_widen_actor), MorAL_blind from MorAL+'s actor with a fresh critic (runner.init_fresh_critic)."""
 
 from __future__ import annotations
 
@@ -16,7 +17,13 @@ from training.config import named_config
 from training.env import World
 from training.runner import Runner
 from training.vector_env import VectorEnv
-from training.warm_start import can_widen, shares_networks, widen_actor_for_heightmap
+from training.warm_start import (
+    can_widen,
+    copy_actor_and_estimator,
+    shares_actor,
+    shares_networks,
+    widen_actor_for_heightmap,
+)
 
 SCAN = slice(60, 168)  # Hn in PPAL's o^a: after v* (3), o^h (45), q^n (12); o_m* (17) follows
 
@@ -141,3 +148,52 @@ def test_moral_and_moral_plus_start_each_others_runs_as_they_are(tmp_path):
     config = dataclasses.replace(config, runner=dataclasses.replace(config.runner, init_checkpoint=str(blind)))
     with pytest.raises(CheckpointError, match="'moral_blind' but 'moral_plus'"):
         Runner(config, tmp_path / "refused", log=lambda m: None)
+
+
+def _state(module) -> dict[str, torch.Tensor]:
+    return {k: v.detach().clone() for k, v in module.state_dict().items()}
+
+
+def test_a_fresh_critic_run_keeps_the_actor_through_its_warmup_then_trains_it(tmp_path):
+    """runner.init_fresh_critic: a moral_blind run takes a moral_plus checkpoint's actor, estimator and
+    their normalisers, keeps its own seeded critic; during runner.critic_warmup_iterations the actor
+    does not move (to the last bit) while the critic fits, and after it PPO trains the actor."""
+    assert shares_actor("moral_plus", "moral_blind") and not shares_actor("moral_plus", "ppal")
+    source = _trained_looking("moral_plus")
+    path = save_checkpoint(tmp_path / "moral_plus.pt", source, config={})
+    base = _ppal_run_config(init_checkpoint=str(path), init_fresh_critic=True, critic_warmup_iterations=1)
+    config = dataclasses.replace(base, env=dataclasses.replace(base.env, variant="moral_blind"),
+                                 runner=dataclasses.replace(base.runner, iterations=2))
+    fresh = make_networks("moral_blind", config.runner.seed)
+    messages = []
+    with Runner(config, tmp_path / "run", log=messages.append) as runner:
+        for name in ("actor", "estimator", "actor_normalizer", "estimator_normalizer"):
+            for key, value in getattr(source, name).state_dict().items():
+                if key != "std":  # the std is the run's runner.action_std
+                    assert torch.equal(getattr(runner.networks, name).state_dict()[key], value), (name, key)
+        for key, value in fresh.critic.state_dict().items():  # the run's own seeded critic, not the source's
+            assert torch.equal(runner.networks.critic.state_dict()[key], value), key
+        assert runner.networks.critic.mlp.input_size == 113
+        assert any("its critic is fresh" in m for m in messages)
+        actor, critic = _state(runner.networks.actor), _state(runner.networks.critic)
+        first = runner.iterate()
+        assert first["policy/critic_only"] == 1.0
+        assert first["policy/learning_rate"] == config.ppo.learning_rate  # the KL rule waits for the actor
+        for key, value in actor.items():
+            assert torch.equal(runner.networks.actor.state_dict()[key], value), key
+        assert any(not torch.equal(runner.networks.critic.state_dict()[k], v) for k, v in critic.items())
+        second = runner.iterate()
+        assert second["policy/critic_only"] == 0.0
+        assert any(not torch.equal(runner.networks.actor.state_dict()[k], v) for k, v in actor.items())
+
+
+def test_fresh_critic_settings_are_checked():
+    with pytest.raises(ValueError, match="runner.init_fresh_critic: needs runner.init_checkpoint"):
+        _ppal_run_config(init_fresh_critic=True)
+    with pytest.raises(ValueError, match="runner.init_fresh_critic: cannot be combined with runner.init_widen_actor"):
+        _ppal_run_config(init_checkpoint="x.pt", init_fresh_critic=True, init_widen_actor=True)
+    with pytest.raises(ValueError, match=r"runner.critic_warmup_iterations: must be an integer >= 0, got -1"):
+        _ppal_run_config(critic_warmup_iterations=-1)
+    with pytest.raises(ValueError, match="runner.init_fresh_critic: 'ppal' actors read another input than "
+                                         "'moral_blind' actors.*moral_plus -> moral_blind"):
+        copy_actor_and_estimator(make_networks("ppal", 0), make_networks("moral_blind", 0))

@@ -146,6 +146,15 @@ class RunnerConfig:
     run: the actor's first layer gains the Hn inputs with zero weights, so it starts as exactly the
     blind actor, and their normaliser starts from the critic's statistics of H (training/warm_start.py).
     Without it a checkpoint of another variant is refused."""
+    init_fresh_critic: bool = False
+    """Take only the actor, the estimator and their normalisers from init_checkpoint; the critic and its
+    normaliser start fresh (seeded by runner.seed). init_checkpoint may then be of any variant whose
+    actor reads this run's actor input (moral_plus or moral for a moral_blind run: the same blind
+    actor, a critic without the scan H; training/warm_start.py). Pair it with critic_warmup_iterations."""
+    critic_warmup_iterations: int = 0
+    """The first this many iterations of a run fit only the critic (and the estimator): the actor does
+    not move (training/ppo.py:update critic_only), so a fresh critic's arbitrary first advantages do not
+    steer a trained actor. Counted from the run's first iteration; a resumed run past it is unaffected."""
     tensorboard: bool = True
     """Write TensorBoard scalars next to metrics.jsonl."""
     progress: bool = True
@@ -167,7 +176,7 @@ class RunnerConfig:
     def __post_init__(self):
         for name, lo in (("num_envs", 1), ("steps_per_env", 1), ("iterations", 0), ("workers", 1),
                          ("checkpoint_every", 1), ("keep_checkpoints", 1), ("max_worker_restarts", 0), ("seed", 0),
-                         ("mean_probe_every", 0), ("mean_probe_envs", 1)):
+                         ("mean_probe_every", 0), ("mean_probe_envs", 1), ("critic_warmup_iterations", 0)):
             value = getattr(self, name)
             if not (isinstance(value, int) and value >= lo):
                 raise ValueError(f"runner.{name}: must be an integer >= {lo}, got {value!r}")
@@ -180,6 +189,11 @@ class RunnerConfig:
         check_noise_correlation(self.action_noise_correlation, "runner.action_noise_correlation")
         if self.init_widen_actor and not self.init_checkpoint:
             raise ValueError("runner.init_widen_actor: needs runner.init_checkpoint (the blind checkpoint to widen)")
+        if self.init_fresh_critic and not self.init_checkpoint:
+            raise ValueError("runner.init_fresh_critic: needs runner.init_checkpoint (the checkpoint whose actor to take)")
+        if self.init_fresh_critic and self.init_widen_actor:
+            raise ValueError("runner.init_fresh_critic: cannot be combined with runner.init_widen_actor (the widening "
+                             "keeps the source's critic); set one of them")
         if not self.worker_timeout_s > 0:
             raise ValueError(f"runner.worker_timeout_s: must be > 0, got {self.worker_timeout_s!r}")
         if not (math.isfinite(self.mean_probe_seconds) and 0 < self.mean_probe_seconds <= 60):

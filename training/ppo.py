@@ -91,6 +91,10 @@ class PPOConfig:
     mostly the exploration noise, it prices the mean's own step-to-step change and reaches it by its
     exact gradient (docs/training.md, the vibrating gait)."""
 
+    critic_warmup_learning_rate: float = 1e-3
+    """Adam learning rate of the critic-only updates of runner.critic_warmup_iterations (the actor does
+    not move then, so the KL rule has nothing to measure); in (0, 1)."""
+
     def __post_init__(self):
         checks = {
             "gamma": (0 < self.gamma <= 1, "(0, 1]"), "lam": (0 <= self.lam <= 1, "[0, 1]"),
@@ -104,6 +108,7 @@ class PPOConfig:
             "max_grad_norm": (self.max_grad_norm > 0, "> 0"), "estimator_beta": (0 <= self.estimator_beta <= 1, "[0, 1]"),
             "estimator_learning_rate": (0 < self.estimator_learning_rate < 1, "(0, 1)"),
             "action_smoothness_coef": (self.action_smoothness_coef >= 0, ">= 0"),
+            "critic_warmup_learning_rate": (0 < self.critic_warmup_learning_rate < 1, "(0, 1)"),
         }
         for name, (ok, allowed) in checks.items():
             value = getattr(self, name)
@@ -206,12 +211,24 @@ class PPO:
         self.storage.compute_returns(self.policy.value(last_observations), self.config.gamma, self.config.lam)
 
     # --- the update --------------------------------------------------------------------------------
-    def update(self) -> dict[str, float]:
-        """PPO epochs over the storage; returns the mean losses, KL and the learning rate; clears the storage."""
+    def update(self, critic_only: bool = False) -> dict[str, float]:
+        """PPO epochs over the storage; returns the mean losses, KL and the learning rate; clears the storage.
+
+        `critic_only`: fit the value function (and the estimator, whose loss is its own) without moving
+        the actor: no surrogate or smoothness term in the loss, so the actor's parameters get no
+        gradient, and no KL-driven learning-rate change (the KL stays about 0, which would otherwise
+        raise the rate every mini-batch). A critic that starts fresh under a trained actor
+        (runner.init_fresh_critic) first learns the actor's values this way, so its first, arbitrary
+        advantages do not steer the actor (runner.critic_warmup_iterations). It steps at
+        critic_warmup_learning_rate, on the unclipped value loss: the clip keeps values within
+        clip_param of the rollout's per update, a trust region for a critic tracking a moving policy
+        that would hold a fresh critic's values to 0.2 of their start per iteration."""
         c, s = self.config, self.storage
+        for group in self.optimizer.param_groups:
+            group["lr"] = c.critic_warmup_learning_rate if critic_only else self.learning_rate
         if not s.full:
             raise RuntimeError(f"update() with a storage holding {s.step} of {s.num_steps} steps")
-        smooth = c.action_smoothness_coef > 0
+        smooth = c.action_smoothness_coef > 0 and not critic_only
         sums = {"surrogate": 0.0, "value": 0.0, "entropy": 0.0, "estimator": 0.0, "kl": 0.0}
         if smooth:
             sums["action_smoothness"] = 0.0
@@ -222,7 +239,7 @@ class PPO:
             mean, std = distribution.mean, distribution.stddev.expand_as(distribution.mean)
             with torch.no_grad():
                 kl = _gaussian_kl(batch["action_mean"], batch["action_std"], mean, std).mean()
-            if c.schedule == "adaptive":
+            if c.schedule == "adaptive" and not critic_only:
                 # rsl_rl's rule: keep the policy change per update near desired_kl.
                 if kl > 2.0 * c.desired_kl:
                     self.learning_rate = max(c.min_learning_rate, self.learning_rate / 1.5)
@@ -238,13 +255,15 @@ class PPO:
             surrogate = -torch.min(ratio * advantages,
                                    ratio.clamp(1.0 - c.clip_param, 1.0 + c.clip_param) * advantages).mean()
             value = self.policy.value(obs)
-            if c.use_clipped_value_loss:
+            if c.use_clipped_value_loss and not critic_only:
                 clipped = batch["values"] + (value - batch["values"]).clamp(-c.clip_param, c.clip_param)
                 value_loss = torch.max((value - batch["returns"]).pow(2), (clipped - batch["returns"]).pow(2)).mean()
             else:
                 value_loss = (value - batch["returns"]).pow(2).mean()
             entropy = distribution.entropy().sum(-1).mean()
-            loss_pi = surrogate + c.value_loss_coef * value_loss - c.entropy_coef * entropy
+            loss_pi = c.value_loss_coef * value_loss
+            if not critic_only:
+                loss_pi = loss_pi + surrogate - c.entropy_coef * entropy
             if smooth:
                 smoothness = self._mean_smoothness(batch, mean)
                 loss_pi = loss_pi + c.action_smoothness_coef * smoothness

@@ -38,7 +38,7 @@ import numpy as np
 import torch
 
 from diagrams.commands.output import to_plain
-from systems.checkpoint import atomic_torch_save, checkpoint_variant, load_checkpoint, save_checkpoint
+from systems.checkpoint import atomic_torch_save, load_checkpoint, save_checkpoint
 from systems.networks import NetworkConfig, make_networks
 from systems.reward_terms import REWARD_TERMS
 from training.best_checkpoint import BestProbe
@@ -51,7 +51,7 @@ from training.mean_probe import probe_policy_mean
 from training.metrics import alive_return, estimator_errors, robot_groups, speed_ratios
 from training.pool import make_pool
 from training.ppo import PPO
-from training.warm_start import shares_networks, widen_actor_for_heightmap
+from training.warm_start import initialise_from_checkpoint
 from training.worker import RolloutRequest, WorkerSpec, curriculum_snapshot, make_curricula
 
 HISTORY_SIZE = 270
@@ -89,7 +89,7 @@ class Runner:
             self._restore()
         else:
             if r.init_checkpoint:
-                self._initialise_from(r.init_checkpoint)
+                initialise_from_checkpoint(self.networks, r.init_checkpoint, config.env.variant, r, self.log)
             save_config(config, self.run_dir / "config.yaml")
         sizes = {"actor": self.networks.actor.mlp.input_size, "critic": self.networks.critic.mlp.input_size,
                  "history": HISTORY_SIZE}
@@ -137,7 +137,9 @@ class Runner:
         self.ppo.add_rollout(observations, cat("actions"), cat("rewards"), cat("dones").float(),
                              {"critic": torch.from_numpy(timeout_critic)}, torch.from_numpy(timeout_index))
         self.ppo.compute_returns(last)
-        stats = self.ppo.update()
+        critic_only = self.iteration < self.config.runner.critic_warmup_iterations
+        stats = self.ppo.update(critic_only=critic_only)
+        stats["policy/critic_only"] = float(critic_only)
         t2 = time.perf_counter()
         stats["policy/action_std"] = float(self.networks.actor.noise_std().mean())
         stats["curriculum/penalty_scale"] = penalty_scale
@@ -339,25 +341,6 @@ class Runner:
         r = self.config.runner
         self._event(f"resumed with workers={r.workers} backend={r.backend} vectorized={self.config.env.vectorized} "
                     f"iterations={r.iterations} mean_probe_every={r.mean_probe_every}")
-
-    def _initialise_from(self, path) -> None:
-        if not Path(path).is_file():
-            raise ValueError(f"runner.init_checkpoint: no such file {path}")
-        variant, stored = self.config.env.variant, checkpoint_variant(path)
-        if stored != variant and self.config.runner.init_widen_actor:
-            networks = widen_actor_for_heightmap(load_checkpoint(path)[0], variant)
-            self.log(f"{stored} actor widened to {variant}'s: Hn weights zero, normaliser from the critic's H")
-        else:  # the same networks (moral <-> moral_plus) start each other's runs; other variants are refused
-            networks = load_checkpoint(path, stored if shares_networks(stored, variant) else variant)[0]
-            if stored != variant:
-                self.log(f"{stored} networks start this {variant} run (the same networks; the training robots differ)")
-        self.networks.load_state_dict(networks.state_dict())
-        # Exploration is this run's choice: the action std starts at runner.action_std, not the checkpoint's.
-        previous = float(self.networks.actor.std.detach().mean())
-        with torch.no_grad():
-            self.networks.actor.std.fill_(self.config.runner.action_std)
-        self.networks.train()
-        self.log(f"networks initialised from {path} (action std {previous:g} -> {self.config.runner.action_std:g})")
 
     def _truncate_metrics(self) -> None:
         """Drop metrics of iterations after the checkpoint resumed from (a crash can leave some): the

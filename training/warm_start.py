@@ -21,6 +21,15 @@ Net2Net (Chen et al., 2016):
 Only blind-actor, perceptive-critic sources qualify: a blind critic
 (MorAL_blind) has no statistics of H to start the new inputs from.
 
+A critic of another input (MorAL_blind's reads no scan) cannot be carried over
+this way: with ``runner.init_fresh_critic`` a run takes only the actor, the
+estimator and their normalisers (:func:`copy_actor_and_estimator`; any variant
+with the same actor input: MorAL+ or MorAL for MorAL_blind) and keeps its own
+freshly initialised critic, which ``runner.critic_warmup_iterations`` fits
+before it steers the actor. Two terrain stages from one flat checkpoint that
+differ only in the critic are then the paper's critic ablation with everything
+else held equal.
+
 Variants whose networks are the same (:func:`shares_networks`: MorAL and MorAL+,
 which differ only in the robots they train on) start each other's runs as they
 are, with no option: a MorAL checkpoint trained on A1 starts a MorAL+ run over
@@ -29,8 +38,11 @@ the four references as a robot curriculum would.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import torch
 
+from systems.checkpoint import checkpoint_variant, load_checkpoint
 from systems.networks import ControllerNetworks, make_networks
 from systems.policy import actor_observation_layout
 from systems.variants import HEIGHTMAP_SIZE, VARIANTS
@@ -42,6 +54,23 @@ def shares_networks(source_variant: str, target_variant: str) -> bool:
     (the variants may differ in their training robots); a variant shares its own."""
     s, t = lookup_variant(source_variant), lookup_variant(target_variant)
     return s.actor_heightmap == t.actor_heightmap and s.critic_heightmap == t.critic_heightmap
+
+
+def shares_actor(source_variant: str, target_variant: str) -> bool:
+    """Whether `source_variant`'s actor and estimator read `target_variant`'s inputs (the critics may differ)."""
+    return lookup_variant(source_variant).actor_heightmap == lookup_variant(target_variant).actor_heightmap
+
+
+def copy_actor_and_estimator(source: ControllerNetworks, target: ControllerNetworks) -> None:
+    """Load `source`'s actor (action std included), estimator and their normalisers into `target`,
+    leaving `target`'s critic and critic normaliser as they are; raises ValueError naming the variants
+    where the actors' inputs differ."""
+    if not shares_actor(source.variant_name, target.variant_name):
+        allowed = ", ".join(f"{s} -> {t}" for s in VARIANTS for t in VARIANTS if s != t and shares_actor(s, t))
+        raise ValueError(f"runner.init_fresh_critic: {source.variant_name!r} actors read another input than "
+                         f"{target.variant_name!r} actors; it applies between variants with the same actor: {allowed}")
+    for name in ("actor", "estimator", "actor_normalizer", "estimator_normalizer"):
+        getattr(target, name).load_state_dict(getattr(source, name).state_dict())
 
 
 def can_widen(source_variant: str, target_variant: str) -> bool:
@@ -87,3 +116,30 @@ def widen_actor_for_heightmap(source: ControllerNetworks, target_variant: str) -
         a_dst.count.copy_(a_src.count)
     target.train()
     return target
+
+
+def initialise_from_checkpoint(networks: ControllerNetworks, path, variant: str, runner, log) -> None:
+    """Load a new run's `networks` (of `variant`) from the model checkpoint `path` as `runner`
+    (RunnerConfig) says: the actor and estimator only (init_fresh_critic), the blind actor widened
+    (init_widen_actor), or the whole networks of the same or a network-sharing variant; any other
+    variant is refused. The action std is then the run's runner.action_std."""
+    if not Path(path).is_file():
+        raise ValueError(f"runner.init_checkpoint: no such file {path}")
+    stored = checkpoint_variant(path)
+    if runner.init_fresh_critic:
+        copy_actor_and_estimator(load_checkpoint(path)[0], networks)
+        log(f"{stored} actor and estimator start this {variant} run; its critic is fresh")
+    elif stored != variant and runner.init_widen_actor:
+        networks.load_state_dict(widen_actor_for_heightmap(load_checkpoint(path)[0], variant).state_dict())
+        log(f"{stored} actor widened to {variant}'s: Hn weights zero, normaliser from the critic's H")
+    else:
+        source = load_checkpoint(path, stored if shares_networks(stored, variant) else variant)[0]
+        networks.load_state_dict(source.state_dict())
+        if stored != variant:
+            log(f"{stored} networks start this {variant} run (the same networks; the training robots differ)")
+    # Exploration is this run's choice: the action std starts at runner.action_std, not the checkpoint's.
+    previous = float(networks.actor.std.detach().mean())
+    with torch.no_grad():
+        networks.actor.std.fill_(runner.action_std)
+    networks.train()
+    log(f"networks initialised from {path} (action std {previous:g} -> {runner.action_std:g})")
