@@ -12,6 +12,7 @@ unseen test robot.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 from models.morphology import Morphology
 
@@ -159,3 +160,19 @@ def reference_robot(name: str) -> Morphology:
     if key not in REFERENCE_ROBOTS:
         raise KeyError(f"unknown robot {name!r}; known robots: {', '.join(REFERENCE_ROBOTS)}")
     return REFERENCE_ROBOTS[key].build()
+
+
+def is_morphology_file(robot: str) -> bool:
+    """Whether `robot` names a morphology YAML file rather than a reference robot."""
+    return str(robot).endswith((".yaml", ".yml"))
+
+
+def robot_morphology(robot: str) -> Morphology:
+    """A reference robot by name, or the Morphology saved in a YAML file (a name ending in .yaml or
+    .yml, e.g. written by Morphology.save_yaml): what `ppal simulate --robot` and `ppal evaluate
+    --robots` accept, so a user's own robot is simulated and evaluated like a reference."""
+    if is_morphology_file(robot):
+        if not Path(robot).is_file():
+            raise ValueError(f"robot: no such morphology file {robot}")
+        return Morphology.load_yaml(robot)
+    return reference_robot(robot)

@@ -1,6 +1,7 @@
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -103,6 +104,15 @@ def test_robots_json():
     assert len(robots["a1"]["descriptor"]) == 17
     assert set(robots["a1"]["nominal_foot_positions"]) == {"LF", "RF", "LH", "RH"}
     assert len(robots["a1"]["scan_grid"]) == 108 and len(robots["a1"]["scan_grid"][0]) == 2
+
+
+def test_robots_save_yaml_writes_loadable_reference_morphologies(tmp_path):
+    from models.morphology import Morphology
+    from models.reference_robots import reference_robot
+
+    robots = json.loads(ppal("robots", "--save-yaml", str(tmp_path), "--json").stdout)["robots"]
+    assert {Path(r["yaml"]).name for r in robots} == {f"{n}.yaml" for n in ("a1", "aliengo", "anymal_b", "anymal_c", "laikago")}
+    assert Morphology.load_yaml(tmp_path / "laikago.yaml") == reference_robot("laikago")
 
 
 def test_every_subcommand_has_help_and_json():

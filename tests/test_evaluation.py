@@ -250,6 +250,31 @@ def test_cli_evaluate_runs_at_the_step_the_checkpoint_trained_at(hold_pose, tmp_
     assert {r.time_step for r in build_recipes("success", config, str(hold_pose), ["a1"])} == {0.005}
 
 
+def test_a_morphology_yaml_file_is_evaluated_like_a_reference_robot(hold_pose, tmp_path, capsys):
+    """--robots takes a user's robot file (here A1 with a 4 kg heavier base): its recipes build that
+    morphology, it meets the reference's command streams, and its row is labelled by the file."""
+    import dataclasses
+
+    from models.reference_robots import reference_robot
+    from training.evaluation.segment import recipe_morphology
+
+    a1 = reference_robot("a1")
+    path = tmp_path / "heavy_a1.yaml"
+    dataclasses.replace(a1, name="heavy_a1", base_mass=a1.base_mass + 4.0).save_yaml(path)
+    config = protocol_config("success", segments=1, segment_seconds=0.5, zero_fraction=1.0, time_step=0.005)
+    recipes = build_recipes("success", config, str(hold_pose), ["a1", str(path)])
+    assert [r.robot for r in recipes] == ["a1", str(path)] and recipes[0].seed == recipes[1].seed
+    assert recipe_morphology(recipes[1]).base_mass == pytest.approx(a1.base_mass + 4.0)
+    out = tmp_path / "eval"
+    assert main(["evaluate", "--checkpoint", str(hold_pose), "--protocol", "success", "--robots", f"a1,{path}",
+                 "--out", str(out), "--segments", "1", "--seconds", "0.5", "--workers", "1", "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)["rows"]
+    assert [r["robot"] for r in rows] == ["a1", str(path)] and all(r["segments"] == 1 for r in rows)
+    assert main(["evaluate", "--checkpoint", str(hold_pose), "--protocol", "success", "--robots",
+                 str(tmp_path / "missing.yaml"), "--out", str(out), "--segments", "1", "--workers", "1"]) == 2
+    assert "robot: no such morphology file" in capsys.readouterr().err
+
+
 @pytest.mark.parametrize("extra, message", [
     (["--range-fraction", "1.5"], "range_fraction"), (["--stair-heights", "0.1"], "--stair-heights"),
     (["--robots", "spot"], "unknown robot"), (["--workers", "0"], "--workers"),

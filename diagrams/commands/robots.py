@@ -9,6 +9,9 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("robots", help="list the reference robots",
                               description="List each reference robot: role (train/test), total mass, nominal "
                                           "standing height, nominal foot positions and descriptor o_m.")
+    p.add_argument("--save-yaml", metavar="DIR", default=None,
+                   help="also write each reference robot's morphology to DIR/<name>.yaml: a starting point for "
+                        "your own robot, which ppal simulate --robot and ppal evaluate --robots accept")
     add_json_flag(p)
     p.set_defaults(func=run)
 
@@ -42,6 +45,15 @@ def run(args) -> int:
     from models.reference_robots import REFERENCE_ROBOTS
 
     robots = [robot_summary(n) for n in REFERENCE_ROBOTS]
+    if args.save_yaml is not None:
+        from pathlib import Path
+
+        out = Path(args.save_yaml)
+        out.mkdir(parents=True, exist_ok=True)
+        for r in robots:
+            path = out / f"{r['name']}.yaml"
+            REFERENCE_ROBOTS[r["name"]].build().save_yaml(path)
+            r["yaml"] = str(path)
     lines = [f"{'robot':<10} {'role':<6} {'mass kg':>8} {'stand m':>8}  foot LF (x, y, z) m"]
     for r in robots:
         lf = r["nominal_foot_positions"]["LF"]

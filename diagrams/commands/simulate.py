@@ -55,15 +55,12 @@ def register(subparsers) -> None:
 def resolve_morphology(robot: str, sample: int | None, seed: int):
     """A reference robot, a YAML morphology file, or admitted sample `sample` of a reference."""
     from diagrams.admission import admitted_samples
-    from models.morphology import Morphology
-    from models.reference_robots import reference_robot
+    from models.reference_robots import is_morphology_file, robot_morphology
 
-    if robot.endswith((".yaml", ".yml")):
-        if sample is not None:
-            raise ValueError("--sample: sampling needs a reference robot name, not a YAML file")
-        return Morphology.load_yaml(robot)
+    if is_morphology_file(robot) and sample is not None:
+        raise ValueError("--sample: sampling needs a reference robot name, not a YAML file")
     if sample is None:
-        return reference_robot(robot)
+        return robot_morphology(robot)
     if sample < 0:
         raise ValueError(f"--sample: must be >= 0, got {sample}")
     samples, _ = admitted_samples(robot, n=sample + 1, seed=seed)

@@ -34,7 +34,8 @@ def register(subparsers) -> None:
     p.add_argument("--checkpoint", type=Path, required=True, help="controller checkpoint (its variant is recorded)")
     p.add_argument("--protocol", required=True, choices=PROTOCOLS, help="which protocol to run")
     p.add_argument("--robots", default=None,
-                   help="comma-separated reference robots (default: "
+                   help="comma-separated reference robots or morphology YAML files (Morphology.save_yaml; "
+                        "`ppal robots --save-yaml DIR`) (default: "
                         + "; ".join(f"{k}: {','.join(v)}" for k, v in DEFAULT_ROBOTS.items()) + ")")
     p.add_argument("--out", type=Path, required=True, help="output directory")
     p.add_argument("--config", type=Path, default=None,

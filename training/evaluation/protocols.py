@@ -189,14 +189,19 @@ def segment_seed(base_seed: int, segment: int) -> int:
 
 
 def _check_robots(robots) -> list[str]:
-    from models.reference_robots import REFERENCE_ROBOTS
+    """Reference robot names (lowercased) and morphology YAML files (loaded once here, so a bad file
+    is refused before any worker starts)."""
+    from models.reference_robots import REFERENCE_ROBOTS, is_morphology_file, robot_morphology
 
-    robots = [r.strip().lower() for r in robots if r.strip()]
+    robots = [r.strip() if is_morphology_file(r.strip()) else r.strip().lower() for r in robots if r.strip()]
     if not robots:
         raise ValueError("robots: needs at least one robot")
     for r in robots:
-        if r not in REFERENCE_ROBOTS:
-            raise ValueError(f"robots: unknown robot {r!r}; known robots: {', '.join(REFERENCE_ROBOTS)}")
+        if is_morphology_file(r):
+            robot_morphology(r)
+        elif r not in REFERENCE_ROBOTS:
+            raise ValueError(f"robots: unknown robot {r!r}; known robots: {', '.join(REFERENCE_ROBOTS)}, "
+                             "or a morphology YAML file")
     return robots
 
 
@@ -230,9 +235,9 @@ def build_recipes(protocol: str, config: ProtocolConfig, checkpoint: str, robots
         if protocol == "success":
             add(robot, {})
         elif protocol == "sweep":
-            from models.reference_robots import reference_robot
+            from models.reference_robots import robot_morphology
 
-            base_mass = reference_robot(robot).base_mass
+            base_mass = robot_morphology(robot).base_mass
             flat = {"friction": config.nominal_friction}
             for p in config.parameters:
                 if p == "mass":

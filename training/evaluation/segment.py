@@ -140,9 +140,9 @@ class SegmentResult:
 
 # --- building the world of a recipe ------------------------------------------------------------------
 def recipe_morphology(recipe: SegmentRecipe):
-    from models.reference_robots import reference_robot
+    from models.reference_robots import robot_morphology
 
-    m = reference_robot(recipe.robot)
+    m = robot_morphology(recipe.robot)
     if recipe.added_base_mass > 0:
         m = add_base_mass(m, recipe.added_base_mass)
     if recipe.payload_mass > 0:
