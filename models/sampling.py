@@ -7,6 +7,15 @@ scaled by SR (the paper fixes SR = 1 for robots). Link offsets scale their
 whole vector (the direction, hence the leg's layout, is kept); right/hind legs
 follow by mirroring. Admission (the 2 s standing test) needs a simulator and
 lives in `diagrams.admission`.
+
+The stand pose q^n (ours, off by default): the actor reads q^n and every action
+is an offset from it, and with the paper's ranges training sees only the four
+references' poses, so a robot that stands otherwise (Laikago's hind thighs at
+0.67 rad against 1.0-1.2) is outside what the policy knows (docs/training.md,
+"Why the unseen Laikago falls"). ``nominal_hfe`` / ``nominal_kfe`` shift the
+stand pose's thigh and knee angles, front and hind pairs independently. While
+both are 0 the factor vector keeps its 15 entries and every seed draws what it
+drew before they existed; above 0 the four shifts follow the 15 (19 entries).
 """
 
 import dataclasses
@@ -37,11 +46,16 @@ class MorphologySamplingConfig:
     """Torque limits, one factor for all joints, x U(1 -+ 0.20)."""
     foot_radius: float = 0.15
     """Foot sphere radius x U(1 -+ 0.15)."""
+    nominal_hfe: float = 0.0
+    """Stand-pose thigh (HFE) angles + U(-x, x) rad, one shift for the front pair and one for the hind
+    pair (absolute; ours, not the paper's: 0 = the reference's pose)."""
+    nominal_kfe: float = 0.0
+    """Stand-pose knee (KFE) angles + U(-x, x) rad, front and hind pairs as nominal_hfe."""
 
     def __post_init__(self):
         for f in dataclasses.fields(self):
             v = getattr(self, f.name)
-            hi = 0.2 if f.name == "base_com" else 0.9
+            hi = 0.2 if f.name == "base_com" else 0.5 if f.name.startswith("nominal_") else 0.9
             if not (isinstance(v, (int, float)) and np.isfinite(v) and 0 <= v <= hi):
                 raise ValueError(f"{f.name}: half-width must be in [0, {hi}], got {v!r}")
 
@@ -66,6 +80,18 @@ SAMPLING_FACTOR_NAMES = (
 )
 NUM_SAMPLING_FACTORS = len(SAMPLING_FACTOR_NAMES)
 _COM = slice(11, 14)
+# Additive stand-pose shifts, rad, after the 15 when MorphologySamplingConfig randomises the pose.
+POSE_FACTOR_NAMES = ("nominal_hfe_front", "nominal_hfe_hind", "nominal_kfe_front", "nominal_kfe_hind")
+
+
+def samples_pose(config: MorphologySamplingConfig | None) -> bool:
+    """Whether `config` randomises the stand pose (its factor vectors then carry POSE_FACTOR_NAMES)."""
+    return config is not None and (config.nominal_hfe > 0 or config.nominal_kfe > 0)
+
+
+def sampling_factor_names(config: MorphologySamplingConfig | None = None) -> tuple[str, ...]:
+    """The names of `config`'s factor vector entries, in draw order."""
+    return SAMPLING_FACTOR_NAMES + (POSE_FACTOR_NAMES if samples_pose(config) else ())
 
 
 def _check_sr(sr: float) -> None:
@@ -74,16 +100,19 @@ def _check_sr(sr: float) -> None:
 
 
 def _half_widths(c: MorphologySamplingConfig) -> np.ndarray:
-    """Half-width of every factor, in SAMPLING_FACTOR_NAMES order."""
+    """Half-width of every factor, in sampling_factor_names(c) order."""
+    pose = [c.nominal_hfe, c.nominal_hfe, c.nominal_kfe, c.nominal_kfe] if samples_pose(c) else []
     return np.array([c.hip_position, c.pd_gain, c.pd_gain, c.torque_limit, c.link_length, c.link_length,
                      c.link_length, c.base_mass, c.link_mass, c.link_mass, c.link_mass, c.base_com, c.base_com,
-                     c.base_com, c.foot_radius])
+                     c.base_com, c.foot_radius, *pose])
 
 
-def identity_factors() -> np.ndarray:
-    """The factor vector that reproduces the reference robot (factors 1, COM shift 0)."""
-    f = np.ones(NUM_SAMPLING_FACTORS)
+def identity_factors(config: MorphologySamplingConfig | None = None) -> np.ndarray:
+    """The factor vector (of `config`'s length) that reproduces the reference robot (factors 1, COM
+    and pose shifts 0)."""
+    f = np.ones(len(sampling_factor_names(config)))
     f[_COM] = 0.0
+    f[NUM_SAMPLING_FACTORS:] = 0.0
     return f
 
 
@@ -92,7 +121,7 @@ def sampling_factor_bounds(config: MorphologySamplingConfig | None = None, sr: f
     """(lower, upper) of every factor that `draw_sampling_factors` can return at sampling range `sr`."""
     _check_sr(sr)
     hw = sr * _half_widths(MorphologySamplingConfig() if config is None else config)
-    center = identity_factors()
+    center = identity_factors(config)
     return center - hw, center + hw
 
 
@@ -111,15 +140,29 @@ def draw_sampling_factors(rng: np.random.Generator, config: MorphologySamplingCo
             factor(c.link_length), factor(c.link_length), factor(c.link_length), factor(c.base_mass),
             factor(c.link_mass), factor(c.link_mass), factor(c.link_mass)]
     com = rng.uniform(-sr * c.base_com, sr * c.base_com, 3)
-    return np.array([*head, *com, factor(c.foot_radius)])
+    foot = factor(c.foot_radius)
+    pose = []
+    if samples_pose(c):  # drawn only then, after the 15: a pose-free config's seeds draw as before
+        pose = [float(rng.uniform(-sr * w, sr * w)) for w in (c.nominal_hfe, c.nominal_hfe, c.nominal_kfe,
+                                                                c.nominal_kfe)]
+    return np.array([*head, *com, foot, *pose])
 
 
 def morphology_from_factors(reference: Morphology, factors, name: str | None = None) -> Morphology:
-    """`reference` with the factor vector applied (see SAMPLING_FACTOR_NAMES); validates the result."""
+    """`reference` with the factor vector applied (SAMPLING_FACTOR_NAMES, then optionally
+    POSE_FACTOR_NAMES); validates the result."""
     f = np.asarray(factors, dtype=float)
-    if f.shape != (NUM_SAMPLING_FACTORS,) or not np.all(np.isfinite(f)):
-        raise ValueError(f"factors: expected {NUM_SAMPLING_FACTORS} finite numbers ({', '.join(SAMPLING_FACTOR_NAMES)}),"
-                         f" got {factors!r}")
+    sizes = (NUM_SAMPLING_FACTORS, NUM_SAMPLING_FACTORS + len(POSE_FACTOR_NAMES))
+    if f.ndim != 1 or f.shape[0] not in sizes or not np.all(np.isfinite(f)):
+        raise ValueError(f"factors: expected {sizes[0]} finite numbers ({', '.join(SAMPLING_FACTOR_NAMES)}), or "
+                         f"{sizes[1]} with {', '.join(POSE_FACTOR_NAMES)}, got {factors!r}")
+    nominal_q = np.asarray(reference.nominal_q, dtype=float).copy()
+    if f.shape[0] == sizes[1]:
+        hfe_front, hfe_hind, kfe_front, kfe_hind = (float(v) for v in f[NUM_SAMPLING_FACTORS:])
+        for leg in range(4):  # LF, RF, LH, RH
+            front = leg < 2
+            nominal_q[3 * leg + 1] += hfe_front if front else hfe_hind
+            nominal_q[3 * leg + 2] += kfe_front if front else kfe_hind
     (s_hip, kp_f, kd_f, tau_f, hfe_f, kfe_f, foot_f, base_m, hip_m, thigh_m, shank_m) = (float(v) for v in f[:11])
     vec = lambda v, s: (np.asarray(v) * s).tolist()
     base_size = np.asarray(reference.base_size) * np.array([s_hip, s_hip, 1.0])
@@ -140,6 +183,7 @@ def morphology_from_factors(reference: Morphology, factors, name: str | None = N
         kd=vec(reference.kd, kd_f),
         torque_limit=vec(reference.torque_limit, tau_f),
         foot_radius=reference.foot_radius * float(f[14]),
+        nominal_q=nominal_q.tolist(),
     )
 
 

@@ -170,3 +170,51 @@ def test_factor_bounds_by_hand_and_contain_draws():
     assert np.all(draws >= lower) and np.all(draws <= upper)
     with pytest.raises(ValueError, match="sr: must be in"):
         sampling_factor_bounds(sr=1.5)
+
+
+# ---------------------------------------------------------------- stand-pose randomisation (ours, opt-in)
+
+from models.sampling import POSE_FACTOR_NAMES, sampling_factor_names  # noqa: E402
+
+
+def test_pose_factors_follow_the_fifteen_and_leave_pose_free_draws_as_they_were():
+    pose = MorphologySamplingConfig(nominal_hfe=0.3, nominal_kfe=0.2)
+    assert sampling_factor_names() == SAMPLING_FACTOR_NAMES
+    assert sampling_factor_names(pose) == SAMPLING_FACTOR_NAMES + POSE_FACTOR_NAMES
+    assert identity_factors().shape == (15,) and identity_factors(pose).shape == (19,)
+    a, b = np.random.default_rng(4), np.random.default_rng(4)
+    with_pose, without = draw_sampling_factors(a, pose), draw_sampling_factors(b, MorphologySamplingConfig())
+    np.testing.assert_array_equal(with_pose[:15], without)  # the same 15 draws, then four more
+    assert np.all(np.abs(with_pose[15:17]) <= 0.3) and np.all(np.abs(with_pose[17:]) <= 0.2)
+    lower, upper = sampling_factor_bounds(pose, sr=0.5)
+    np.testing.assert_allclose(lower[15:], [-0.15, -0.15, -0.1, -0.1])
+    np.testing.assert_allclose(upper[15:], [0.15, 0.15, 0.1, 0.1])
+    with pytest.raises(ValueError, match=r"nominal_hfe: half-width must be in \[0, 0.5\], got 0.6"):
+        MorphologySamplingConfig(nominal_hfe=0.6)
+
+
+def test_pose_factors_shift_the_front_and_hind_thighs_and_knees_by_hand():
+    ref = reference_robot("a1")
+    pose = MorphologySamplingConfig(nominal_hfe=0.3)
+    f = identity_factors(pose)
+    assert morphology_from_factors(ref, f) == ref
+    f[15:] = [0.1, -0.2, 0.05, -0.1]  # HFE front, HFE hind, KFE front, KFE hind
+    q, q0 = np.asarray(morphology_from_factors(ref, f).nominal_q), np.asarray(ref.nominal_q)
+    np.testing.assert_allclose(q - q0, [0, 0.1, 0.05, 0, 0.1, 0.05, 0, -0.2, -0.1, 0, -0.2, -0.1])
+    with pytest.raises(ValueError, match="factors: expected 15 finite numbers.*or 19 with nominal_hfe_front"):
+        morphology_from_factors(ref, np.ones(17))
+
+
+def test_a_pose_sampling_robot_curriculum_trains_on_shifted_stand_poses():
+    from training.curriculum.robots import RobotCurriculum, RobotCurriculumConfig
+
+    config = RobotCurriculumConfig(sampling=MorphologySamplingConfig(nominal_hfe=0.35, nominal_kfe=0.2))
+    rc = RobotCurriculum(["a1"], config, rng=np.random.default_rng(0))
+    pf = rc.filters["a1"]
+    assert pf.names == SAMPLING_FACTOR_NAMES + POSE_FACTOR_NAMES and pf.particles.shape == (30, 19)
+    ref = reference_robot("a1")
+    shifts = np.array([np.asarray(rc.morphology("a1", s).nominal_q) - ref.nominal_q for s in range(30)])
+    assert np.all(shifts[0] == 0)  # slot 0 is the reference
+    assert np.all(shifts[:, 0::3] == 0)  # HAA untouched
+    assert np.abs(shifts[:, 7]).max() > 0.1 and np.abs(shifts[:, 7]).max() <= 0.35  # the hind thighs move
+    assert "nominal_hfe_hind" in rc.summary()["a1"]["mean"]

@@ -8,12 +8,12 @@ import numpy as np
 from models.morphology import Morphology, MorphologyError
 from models.reference_robots import reference_robot
 from models.sampling import (
-    SAMPLING_FACTOR_NAMES,
     MorphologySamplingConfig,
     draw_sampling_factors,
     identity_factors,
     morphology_from_factors,
     sampling_factor_bounds,
+    sampling_factor_names,
 )
 from training.curriculum.particle_filter import (
     ID_BLOCK,
@@ -85,15 +85,15 @@ class RobotCurriculum:
             initial = []
             for slot in range(pf_cfg.num_particles):
                 if slot == 0 and self.config.reference_in_first_slot:
-                    initial.append(identity_factors())
+                    initial.append(identity_factors(sampling))
                     continue
                 x, r = _draw_admitted(lambda draw=draw, child=child: draw(child), admit_vec,
                                       pf_cfg.max_admission_tries)
                 self.rejected[robot] += r
-                initial.append(identity_factors() if x is None else x)
+                initial.append(identity_factors(sampling) if x is None else x)
             self.filters[robot] = ParticleFilterCurriculum(
                 np.array(initial), lower, upper, draw, pf_cfg, child, admit=admit_vec,
-                id_base=ROBOT_ID_BASE + k * ID_BLOCK, names=SAMPLING_FACTOR_NAMES)
+                id_base=ROBOT_ID_BASE + k * ID_BLOCK, names=sampling_factor_names(sampling))
 
     def _vector_admission(self, robot: str) -> Callable[[np.ndarray], bool]:
         def admit(factors: np.ndarray) -> bool:
@@ -136,12 +136,13 @@ class RobotCurriculum:
     def summary(self) -> dict:
         """Per robot: ids, the mean and spread of every factor, rejections so far."""
         out = {}
+        names = sampling_factor_names(self.config.sampling)
         for robot, pf in self.filters.items():
             x = pf.particles
             out[robot] = {
                 "updates": pf.updates, "rejected": self.rejected[robot], "ids": pf.ids.tolist(),
-                "mean": dict(zip(SAMPLING_FACTOR_NAMES, x.mean(axis=0).tolist())),
-                "std": dict(zip(SAMPLING_FACTOR_NAMES, x.std(axis=0).tolist())),
+                "mean": dict(zip(names, x.mean(axis=0).tolist())),
+                "std": dict(zip(names, x.std(axis=0).tolist())),
             }
         return out
 
