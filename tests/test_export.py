@@ -60,7 +60,7 @@ def test_export_writes_a_loadable_policy_with_its_training_record(two_stage_run,
     assert json.loads((destination / "training.json").read_text()) == extra["training"]
     assert (destination / "training_curve.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     readme = (destination / "README.md").read_text()
-    assert "0.00 M samples" in readme and "| 2 | stage_two | 3 |" in readme
+    assert "0.00 M samples" in readme and "| 2 | stage_two (moral_plus) | 3 |" in readme
     # Stage 2 probed its policy mean at iteration 2; the README shows that last probe, stage 1 has none.
     assert stages[0]["policy_mean"] is None and stages[1]["policy_mean"]["iteration"] == 2
     stage_two_row = next(line for line in readme.splitlines() if line.startswith("| 2 | stage_two"))
@@ -153,6 +153,17 @@ def test_readme_splits_the_tracking_rmse():
     assert "| a1 | 0.200 / 0.080 / 0.060 | 0.100 / 0.050 / 0.010 | 0.300 / 0.200 / 0.150 |" in lines
     assert not any(line.startswith("| laikago") for line in lines)  # nothing settled: no row
     assert _settled_table({**results, "rows": results["rows"][1:]}) == []
+
+
+def test_readme_names_each_stage_with_its_variant_and_how_it_started():
+    from training.export_readme import _stage_name
+
+    stage = {"config_name": "moral_blind_1ms_terrain", "settings": {"variant": "moral_blind", "init_fresh_critic": True}}
+    assert _stage_name(stage) == "moral_blind_1ms_terrain (moral_blind; its actor and estimator, a fresh critic)"
+    widened = {"config_name": "ppal_terrain", "settings": {"variant": "ppal", "init_widen_actor": True}}
+    assert _stage_name(widened) == "ppal_terrain (ppal; its actor widened for the scan)"
+    old = {"config_name": "moral_flat", "settings": {"variant": "moral"}}  # a record from before the options
+    assert _stage_name(old) == "moral_flat (moral)"
 
 
 def test_a_stage_started_from_an_exported_controller_carries_its_record(two_stage_run, tmp_path):

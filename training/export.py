@@ -176,6 +176,10 @@ def summarize(stages: list[Stage], status: str | None = None, started_from: dict
                          "workers": runner["workers"], "backend": runner.get("backend"),
                          "action_std": runner.get("action_std"), "learn_action_std": runner.get("learn_action_std"),
                          "init_checkpoint": runner.get("init_checkpoint") or None,
+                         # How init_checkpoint's networks entered another variant (None: the option
+                         # predates the config); training/warm_start.py.
+                         "init_widen_actor": runner.get("init_widen_actor"),
+                         "init_fresh_critic": runner.get("init_fresh_critic"),
                          "learning_rate": s.config["ppo"].get("learning_rate"),
                          "desired_kl": s.config["ppo"].get("desired_kl"), "seed": runner.get("seed"),
                          "command_range_fraction": (env.get("commands") or {}).get("range_fraction"),

@@ -78,6 +78,14 @@ def _stairs_grid(name: str, results: dict) -> list[str]:
     return lines
 
 
+def _stage_name(stage: dict) -> str:
+    """A lineage stage's config name with its variant, and how it entered another variant's networks."""
+    st = stage["settings"]
+    start = ("; its actor and estimator, a fresh critic" if st.get("init_fresh_critic")
+             else "; its actor widened for the scan" if st.get("init_widen_actor") else "")
+    return f"{stage['config_name']} ({st['variant']}{start})"
+
+
 def _settled_table(results: dict) -> list[str]:
     """The tracking RMSEs split into step response, per-interval offset and ripple (evaluations from
     before the split have no settled columns: nothing)."""
@@ -149,7 +157,7 @@ def _readme(summary: dict, destination: Path) -> str:
         def num(x, fmt):
             return "-" if x is None else format(x, fmt)
 
-        lines.append(f"| {i} | {s['config_name']} | {s['iterations']} | {s['samples'] / 1e6:.2f} M | "
+        lines.append(f"| {i} | {_stage_name(s)} | {s['iterations']} | {s['samples'] / 1e6:.2f} M | "
                      f"{hours(s['wall_seconds'])} | {num(s['samples_per_s'], '.0f')} | "
                      f"{st['num_envs']} x {st['steps_per_env']} | {st['workers']} | "
                      f"{num(f['reward/lin_vel'], '.4f')} | {num(f['episode/length_s'], '.1f')} | "
