@@ -158,11 +158,9 @@ def morphology_from_factors(reference: Morphology, factors, name: str | None = N
                          f"{sizes[1]} with {', '.join(POSE_FACTOR_NAMES)}, got {factors!r}")
     nominal_q = np.asarray(reference.nominal_q, dtype=float).copy()
     if f.shape[0] == sizes[1]:
-        hfe_front, hfe_hind, kfe_front, kfe_hind = (float(v) for v in f[NUM_SAMPLING_FACTORS:])
-        for leg in range(4):  # LF, RF, LH, RH
-            front = leg < 2
-            nominal_q[3 * leg + 1] += hfe_front if front else hfe_hind
-            nominal_q[3 * leg + 2] += kfe_front if front else kfe_hind
+        hfe_front, hfe_hind, kfe_front, kfe_hind = f[NUM_SAMPLING_FACTORS:]
+        nominal_q[1::3] += [hfe_front, hfe_front, hfe_hind, hfe_hind]  # legs LF, RF, LH, RH
+        nominal_q[2::3] += [kfe_front, kfe_front, kfe_hind, kfe_hind]
     (s_hip, kp_f, kd_f, tau_f, hfe_f, kfe_f, foot_f, base_m, hip_m, thigh_m, shank_m) = (float(v) for v in f[:11])
     vec = lambda v, s: (np.asarray(v) * s).tolist()
     base_size = np.asarray(reference.base_size) * np.array([s_hip, s_hip, 1.0])

@@ -89,7 +89,7 @@ class Runner:
             self._restore()
         else:
             if r.init_checkpoint:
-                initialise_from_checkpoint(self.networks, r.init_checkpoint, config.env.variant, r, self.log)
+                initialise_from_checkpoint(self.networks, r.init_checkpoint, r, self.log)
             save_config(config, self.run_dir / "config.yaml")
         sizes = {"actor": self.networks.actor.mlp.input_size, "critic": self.networks.critic.mlp.input_size,
                  "history": HISTORY_SIZE}

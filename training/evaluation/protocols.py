@@ -193,7 +193,8 @@ def _check_robots(robots) -> list[str]:
     is refused before any worker starts)."""
     from models.reference_robots import REFERENCE_ROBOTS, is_morphology_file, robot_morphology
 
-    robots = [r.strip() if is_morphology_file(r.strip()) else r.strip().lower() for r in robots if r.strip()]
+    names = (r.strip() for r in robots)
+    robots = [n if is_morphology_file(n) else n.lower() for n in names if n]
     if not robots:
         raise ValueError("robots: needs at least one robot")
     for r in robots:
