@@ -25,8 +25,11 @@ from training.curriculum import (
     TerrainCurriculum,
     TerrainCurriculumConfig,
     TrackingScores,
+    skip_slow_commands,
+    slow_linear_commands,
     tracking_indicators,
 )
+from systems.velocity_command_source import CommandRanges, draw_command
 
 NAN = math.nan
 
@@ -122,6 +125,32 @@ def test_a_fall_forfeits_the_rest_of_the_episode():
         s.add(np.array([4]), [False], [1.0], [NAN], dt, forfeit=np.array([-1.0]))
     with pytest.raises(ValueError, match="falls_forfeit_episode: must be a bool"):
         ParticleFilterConfig(falls_forfeit_episode=1)
+
+
+def test_slow_linear_commands_cap_a_perfect_trackers_score():
+    """Under linear commands no faster than 0.375 m/s nu_lin is 0 even for a robot that tracks them
+    exactly, so uniform commands at 80 % of the ranges cap Tr_lin near 0.77; skipping that time lets a
+    perfect tracker score 1, while a fall under a slow command still counts against it."""
+    slow = slow_linear_commands([[0.3, 0.0, 0.0], [0.2, 0.3, 0.0], [0.5, 0.0, 0.0], [0.0, 0.0, 0.0],
+                                 [0.0, 0.0, 1.0], [0.0, -0.375, 0.0]])
+    np.testing.assert_array_equal(slow, [True, True, False, False, False, True])
+    ranges = CommandRanges(range_fraction=0.8, turn_fraction=0.1)
+    command = np.array([draw_command(ranges, 11, k) for k in range(20000)])
+    _, nu_lin, _ = tracking_indicators(command, command[:, :2], command[:, 2])  # v = command exactly
+    literal, skipping = TrackingScores(), TrackingScores()
+    ids, zero = np.zeros(len(command), np.int64), np.linalg.norm(command, axis=1) == 0
+    literal.add(ids, zero, nu_lin, np.full(len(command), NAN), 0.02)
+    skipping.add(ids, zero, skip_slow_commands(nu_lin, slow_linear_commands(command)), np.full(len(command), NAN), 0.02)
+    assert literal.scores()[0][0] == pytest.approx(0.77, abs=0.01)
+    assert skipping.scores()[0][0] == 1.0
+    # A fall (forfeit > 0) under a slow command scores 0 instead of being voided; a failed step stays NaN.
+    out = skip_slow_commands([1.0, 0.0, 1.0, NAN], [True, True, False, True], forfeit=np.array([0.0, 5.0, 0.0, 5.0]))
+    np.testing.assert_array_equal(out, [NAN, 0.0, 1.0, NAN])
+    with pytest.raises(ValueError, match="slow: expected shape"):
+        skip_slow_commands([1.0, 0.0], [True])
+    with pytest.raises(ValueError, match="skip_slow_commands: must be a bool"):
+        ParticleFilterConfig(skip_slow_commands="yes")
+    assert ParticleFilterConfig().skip_slow_commands is False  # the paper's reading by default
 
 
 # ---------------------------------------------------------------------------- sampling range

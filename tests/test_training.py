@@ -202,6 +202,7 @@ def test_worker_rollout_shapes_time_outs_and_reproducibility():
     # The reward is the weighted terms, clipped at 0 (only_positive_rewards), plus the termination penalty.
     assert np.allclose(a.rewards, np.maximum(a.reward_terms.sum(axis=2), 0) - 0.2 * terminated, atol=1e-6)
     assert np.all(a.robot_ids == 0) and np.all(a.terrain_ids == 5)
+    assert a.slow_linear.shape == (T, K) and a.slow_linear.dtype == bool  # for skip_slow_commands
     # Same recipe, same streams: identical rollouts.
     for name in ("actor", "critic", "actions", "rewards", "dones"):
         assert np.array_equal(getattr(a, name), getattr(b, name)), name

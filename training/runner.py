@@ -45,7 +45,7 @@ from training.best_checkpoint import BestProbe
 from training.checkpoint_files import checkpoint_file, checkpoint_iterations, latest_checkpoint
 from training.config import TrainConfig, config_to_dict, load_config, save_config
 from training.controller_policy import ControllerPolicy
-from training.curriculum import TrackingScores
+from training.curriculum import TrackingScores, skip_slow_commands
 from training.env import TERMINATION_CAUSES
 from training.mean_probe import probe_policy_mean
 from training.metrics import alive_return, estimator_errors, robot_groups, speed_ratios
@@ -160,7 +160,9 @@ class Runner:
             for scores, ids, pf in ((self.robot_scores, r.robot_ids, robot_pf),
                                     (self.terrain_scores, r.terrain_ids, terrain_pf)):
                 forfeit = r.forfeit_s.ravel() if pf.falls_forfeit_episode else None
-                scores.add(ids.ravel(), r.is_zero.ravel(), r.nu_lin.ravel(), r.nu_zero.ravel(), self.dt, forfeit)
+                nu_lin = skip_slow_commands(r.nu_lin.ravel(), r.slow_linear.ravel(), forfeit) if pf.skip_slow_commands \
+                    else r.nu_lin.ravel()
+                scores.add(ids.ravel(), r.is_zero.ravel(), nu_lin, r.nu_zero.ravel(), self.dt, forfeit)
         self.seconds_since_curriculum_update += self.steps * self.dt
         out = {}
         period = self.config.robot_curriculum.particle_filter.update_period_s

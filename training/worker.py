@@ -28,7 +28,7 @@ from models.terrain.factory import KIND_PROBABILITIES, terrain_from_config
 from systems.networks import NetworkConfig, make_networks
 from systems.reward_terms import REWARD_TERMS, total_reward
 from training.config import config_from_dict
-from training.curriculum import RobotCurriculum, TerrainCurriculum, tracking_indicators
+from training.curriculum import RobotCurriculum, TerrainCurriculum, slow_linear_commands, tracking_indicators
 from training.env import EnvSlot, World
 
 
@@ -72,6 +72,7 @@ class RolloutResult:
     nu_lin: np.ndarray
     nu_zero: np.ndarray
     forfeit_s: np.ndarray  # (T, K) episode seconds an early termination at that step cut off, else 0
+    slow_linear: np.ndarray  # (T, K) under a linear command no faster than nu_lin's threshold
     episodes: list = field(default_factory=list)  # finished episodes: dicts
     stats: dict = field(default_factory=dict)
 
@@ -122,7 +123,7 @@ def empty_rollout(T: int, K: int, actor_size: int, critic_size: int) -> dict:
         "dones": np.zeros((T, K), bool), "timeouts": np.zeros((T, K), bool),
         "robot_ids": np.zeros((T, K), np.int64), "terrain_ids": np.zeros((T, K), np.int64),
         "is_zero": np.zeros((T, K), bool), "nu_lin": np.zeros((T, K)), "nu_zero": np.zeros((T, K)),
-        "forfeit_s": np.zeros((T, K)),
+        "forfeit_s": np.zeros((T, K)), "slow_linear": np.zeros((T, K), bool),
     }
 
 
@@ -142,6 +143,7 @@ def add_tracking_indicators(out: dict, tracking: dict, max_lin) -> None:
                                                    tracking["base_velocity"].reshape(-1, 3),
                                                    tracking["yaw_rate"].reshape(-1), max_lin)
     out["is_zero"], out["nu_lin"], out["nu_zero"] = (a.reshape(T, K) for a in (is_zero, nu_lin, nu_zero))
+    out["slow_linear"] = slow_linear_commands(tracking["command"].reshape(-1, 3), max_lin).reshape(T, K)
     out["nu_lin"][failed] = out["nu_zero"][failed] = np.nan
 
 

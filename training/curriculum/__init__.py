@@ -35,9 +35,10 @@ from training.curriculum.particle_filter import (
 from training.curriculum.robots import RobotCurriculum, RobotCurriculumConfig
 from training.curriculum.sampling_range import SamplingRangeConfig, SamplingRangeCurriculum
 from training.curriculum.terrains import TerrainCurriculum, TerrainCurriculumConfig
-from training.curriculum.tracking import TRACKING_FRACTION, ZERO_SPEED_LIMIT, TrackingScores, tracking_indicators
+from training.curriculum.tracking import (TRACKING_FRACTION, ZERO_SPEED_LIMIT, TrackingScores, skip_slow_commands,
+                                          slow_linear_commands, tracking_indicators)
 
 __all__ = ["ID_BLOCK", "ROBOT_ID_BASE", "TERRAIN_ID_BASE", "TRACKING_FRACTION", "ZERO_SPEED_LIMIT",
            "ParticleFilterConfig", "ParticleFilterCurriculum", "RobotCurriculum", "RobotCurriculumConfig",
            "SamplingRangeConfig", "SamplingRangeCurriculum", "TerrainCurriculum", "TerrainCurriculumConfig",
-           "TrackingScores", "tracking_indicators"]
+           "TrackingScores", "skip_slow_commands", "slow_linear_commands", "tracking_indicators"]

@@ -57,6 +57,13 @@ class ParticleFilterConfig:
     0.2 s of every spawn lands inside the band and one it stands on for 20 s above it, so the
     filter breeds the former (seen in training: every particle of a robot collapsing the same
     leg within 0.3 s). False is the literal reading."""
+    skip_slow_commands: bool = False
+    """Leave the time under linear commands no faster than nu_lin's threshold (0.375 m/s for the paper's
+    ranges; tracking.slow_linear_commands) out of Tr_lin, except the step of a fall. There nu_lin is 1
+    only for a robot that outruns its command, so that time caps every controller's Tr_lin: at 80 % of
+    the ranges a perfect tracker scores at most 0.77 (0.85 at the full ranges), and a filter's band and
+    the terrain SR's Tr_high 0.7 then measure the command mix more than the world. Ours; False is the
+    paper's reading."""
     max_admission_tries: int = 10
     """Walk or fresh candidates tried per slot when an admission test rejects them; after that the
     slot keeps its resampled particle."""
@@ -82,6 +89,8 @@ class ParticleFilterConfig:
         _check_number("walk_jitter", self.walk_jitter, 0.0, 1.0, lo_open=True)
         if not isinstance(self.falls_forfeit_episode, (bool, np.bool_)):
             raise ValueError(f"falls_forfeit_episode: must be a bool, got {self.falls_forfeit_episode!r}")
+        if not isinstance(self.skip_slow_commands, (bool, np.bool_)):
+            raise ValueError(f"skip_slow_commands: must be a bool, got {self.skip_slow_commands!r}")
         _check_int("max_admission_tries", self.max_admission_tries, 1, 10000)
 
     def count(self, fraction: float) -> int:

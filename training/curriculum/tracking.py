@@ -64,6 +64,39 @@ def tracking_indicators(command, base_lin_vel, base_ang_vel_z, max_lin=(1.0, 0.7
     return is_zero, nu_lin, nu_zero
 
 
+def slow_linear_commands(command, max_lin=(1.0, 0.75)) -> np.ndarray:
+    """(N,) True under a linear command whose planar speed is at most the nu_lin threshold
+    0.3 ||max_lin|| (0.375 m/s for the paper's ranges).
+
+    There nu_lin is 1 only for a robot that outruns its command, so such commands cap Tr_lin for every
+    controller: at 80 % of the paper's ranges 23 % of the linear-command time is this slow (15 % at the
+    full ranges), so a perfect tracker scores at most 0.77 (0.85), next to Tr_high 0.7.
+    ParticleFilterConfig.skip_slow_commands leaves that time out of the scores.
+    """
+    c = np.asarray(command, dtype=float)
+    if c.ndim != 2 or c.shape[1] != 3:
+        raise ValueError(f"command: expected shape (N, 3), got {c.shape}")
+    m = np.asarray(max_lin, dtype=float)
+    if m.shape != (2,) or not np.all(np.isfinite(m)) or not np.all(m > 0):
+        raise ValueError(f"max_lin: expected two finite numbers in (0, inf), got {max_lin!r}")
+    speed = np.linalg.norm(c[:, :2], axis=1)
+    return (speed >= ZERO_COMMAND_THRESHOLD) & (speed <= TRACKING_FRACTION * np.linalg.norm(m))
+
+
+def skip_slow_commands(nu_lin, slow, forfeit=None) -> np.ndarray:
+    """nu_lin with the steps under slow linear commands (slow_linear_commands) voided (NaN), except a
+    step at which an episode ended early (forfeit > 0): a fall is still linear time not tracked, so it
+    scores 0 and TrackingScores.add charges its forfeited seconds."""
+    out = np.array(nu_lin, dtype=float)
+    slow = np.asarray(slow, dtype=bool)
+    if slow.shape != out.shape:
+        raise ValueError(f"slow: expected shape {out.shape}, got {slow.shape}")
+    fell = np.zeros(out.shape, bool) if forfeit is None else np.asarray(forfeit, dtype=float) > 0
+    out[slow & ~fell] = np.nan
+    out[slow & fell & np.isfinite(out)] = 0.0
+    return out
+
+
 class TrackingScores:
     """Seconds under linear / zero commands and seconds tracked, accumulated per configuration id.
 
