@@ -160,8 +160,9 @@ class Runner:
             for scores, ids, pf in ((self.robot_scores, r.robot_ids, robot_pf),
                                     (self.terrain_scores, r.terrain_ids, terrain_pf)):
                 forfeit = r.forfeit_s.ravel() if pf.falls_forfeit_episode else None
-                nu_lin = skip_slow_commands(r.nu_lin.ravel(), r.slow_linear.ravel(), forfeit) if pf.skip_slow_commands \
-                    else r.nu_lin.ravel()
+                nu_lin = r.nu_lin.ravel()
+                if pf.skip_slow_commands:
+                    nu_lin = skip_slow_commands(nu_lin, r.slow_linear.ravel(), forfeit)
                 scores.add(ids.ravel(), r.is_zero.ravel(), nu_lin, r.nu_zero.ravel(), self.dt, forfeit)
         self.seconds_since_curriculum_update += self.steps * self.dt
         out = {}
