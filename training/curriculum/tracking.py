@@ -14,6 +14,21 @@ ZERO_SPEED_LIMIT = 0.2
 # ---------------------------------------------------------------------------- indicators
 
 
+def _commands(command) -> np.ndarray:
+    c = np.asarray(command, dtype=float)
+    if c.ndim != 2 or c.shape[1] != 3:
+        raise ValueError(f"command: expected shape (N, 3), got {c.shape}")
+    return c
+
+
+def _linear_threshold(max_lin) -> float:
+    """nu_lin's speed threshold along the command, 0.3 ||max_lin||."""
+    m = np.asarray(max_lin, dtype=float)
+    if m.shape != (2,) or not np.all(np.isfinite(m)) or not np.all(m > 0):
+        raise ValueError(f"max_lin: expected two finite numbers in (0, inf), got {max_lin!r}")
+    return float(TRACKING_FRACTION * np.linalg.norm(m))
+
+
 def tracking_indicators(command, base_lin_vel, base_ang_vel_z, max_lin=(1.0, 0.75), absolute: bool = False
                         ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Per-step tracking indicators of N envs: (is_zero_command, nu_lin, nu_zero), each (N,).
@@ -36,9 +51,7 @@ def tracking_indicators(command, base_lin_vel, base_ang_vel_z, max_lin=(1.0, 0.7
 
     base_lin_vel is (N, 2) or (N, 3) in the base frame (only x, y are used); base_ang_vel_z (N,).
     """
-    c = np.asarray(command, dtype=float)
-    if c.ndim != 2 or c.shape[1] != 3:
-        raise ValueError(f"command: expected shape (N, 3), got {c.shape}")
+    c = _commands(command)
     n = c.shape[0]
     v = np.asarray(base_lin_vel, dtype=float)
     if v.ndim != 2 or v.shape[0] != n or v.shape[1] not in (2, 3):
@@ -46,9 +59,7 @@ def tracking_indicators(command, base_lin_vel, base_ang_vel_z, max_lin=(1.0, 0.7
     wz = np.asarray(base_ang_vel_z, dtype=float).reshape(-1)
     if wz.shape != (n,):
         raise ValueError(f"base_ang_vel_z: expected shape ({n},), got {np.shape(base_ang_vel_z)}")
-    m = np.asarray(max_lin, dtype=float)
-    if m.shape != (2,) or not np.all(np.isfinite(m)) or not np.all(m > 0):
-        raise ValueError(f"max_lin: expected two finite numbers in (0, inf), got {max_lin!r}")
+    threshold = _linear_threshold(max_lin)
 
     is_zero = np.linalg.norm(c, axis=1) < ZERO_COMMAND_THRESHOLD
     c_xy = c[:, :2]
@@ -58,7 +69,7 @@ def tracking_indicators(command, base_lin_vel, base_ang_vel_z, max_lin=(1.0, 0.7
     along = np.sum(v[:, :2] * c_xy, axis=1) / np.where(linear, c_norm, 1.0)
     if absolute:
         along = np.abs(along)
-    nu_lin = np.where(linear, (along > TRACKING_FRACTION * np.linalg.norm(m)).astype(float), np.nan)
+    nu_lin = np.where(linear, (along > threshold).astype(float), np.nan)
     speed = np.sqrt(np.sum(np.square(v[:, :2]), axis=1) + np.square(wz))
     nu_zero = np.where(is_zero, (speed < ZERO_SPEED_LIMIT).astype(float), np.nan)
     return is_zero, nu_lin, nu_zero
@@ -73,14 +84,8 @@ def slow_linear_commands(command, max_lin=(1.0, 0.75)) -> np.ndarray:
     full ranges), so a perfect tracker scores at most 0.77 (0.85), next to Tr_high 0.7.
     ParticleFilterConfig.skip_slow_commands leaves that time out of the scores.
     """
-    c = np.asarray(command, dtype=float)
-    if c.ndim != 2 or c.shape[1] != 3:
-        raise ValueError(f"command: expected shape (N, 3), got {c.shape}")
-    m = np.asarray(max_lin, dtype=float)
-    if m.shape != (2,) or not np.all(np.isfinite(m)) or not np.all(m > 0):
-        raise ValueError(f"max_lin: expected two finite numbers in (0, inf), got {max_lin!r}")
-    speed = np.linalg.norm(c[:, :2], axis=1)
-    return (speed >= ZERO_COMMAND_THRESHOLD) & (speed <= TRACKING_FRACTION * np.linalg.norm(m))
+    speed = np.linalg.norm(_commands(command)[:, :2], axis=1)
+    return (speed >= ZERO_COMMAND_THRESHOLD) & (speed <= _linear_threshold(max_lin))
 
 
 def skip_slow_commands(nu_lin, slow, forfeit=None) -> np.ndarray:
