@@ -119,9 +119,10 @@ def widen_actor_for_heightmap(source: ControllerNetworks, target_variant: str) -
 
 
 def initialise_from_checkpoint(networks: ControllerNetworks, path, runner, log) -> None:
-    """Load a new run's `networks` from the model checkpoint `path` as `runner` (RunnerConfig) says: the actor and estimator only (init_fresh_critic), the blind actor widened
-    (init_widen_actor), or the whole networks of the same or a network-sharing variant; any other
-    variant is refused. The action std is then the run's runner.action_std."""
+    """Load a new run's `networks` from the model checkpoint `path` as `runner` (RunnerConfig) says:
+    the actor and estimator only (init_fresh_critic), the blind actor widened (init_widen_actor), or
+    the whole networks of the same or a network-sharing variant; any other variant is refused. The
+    action std is then the run's runner.action_std."""
     if not Path(path).is_file():
         raise ValueError(f"runner.init_checkpoint: no such file {path}")
     variant, stored = networks.variant_name, checkpoint_variant(path)
