@@ -13,7 +13,7 @@ from systems.contacts import summarize_contacts
 
 @dataclass(frozen=True)
 class RunStats:
-    """What happened during a monitored run. Heights are above the spawn ground."""
+    """What happened during a monitored run. Heights are of the base above the ground under it."""
 
     failure: str  # "" when nothing failed, else the first failure
     failure_time: float  # s, nan when nothing failed
@@ -57,19 +57,26 @@ def check_posture(state: np.ndarray, ground: float, nominal: float, max_tilt: fl
     return ""
 
 
+def _ground_under(terrain, state: np.ndarray) -> float:
+    """Terrain height under the base (the spawn's while the state is not finite)."""
+    if not np.all(np.isfinite(state[4:6])):
+        return terrain.spawn_height()
+    return float(terrain.height(np.asarray(state[4:6], dtype=float).reshape(1, 2))[0])
+
+
 def run_monitored(sim, simulator, seconds: float, check_period: float = 0.05, stop_on_failure: bool = True,
                   on_check=None) -> RunStats:
     """Advance `simulator` (built on `sim.diagram`) by `seconds`, checking every `check_period`.
 
     Failures: non-finite state, non-foot ground contact, self-collision, base
-    below half its nominal height, tilt over 30 degrees. `on_check(context)` is
+    below half its nominal height above the ground under it, tilt over 30 degrees. `on_check(context)` is
     called at every check (e.g. to accumulate tracking errors).
     """
     context = simulator.get_context()
     sim_context = sim.diagram.GetMyContextFromRoot(context)  # sim.diagram may sit inside a closed loop
     state_port = sim.diagram.GetOutputPort("robot_state")
     contacts_port = sim.diagram.GetOutputPort("contact_results")
-    ground = sim.terrain.spawn_height()
+    terrain = sim.terrain
     nominal = nominal_standing_height(sim.morphology)
     t0 = context.get_time()
     failure, failure_time = "", float("nan")
@@ -85,6 +92,10 @@ def run_monitored(sim, simulator, seconds: float, check_period: float = 0.05, st
         x = state_port.Eval(sim_context)
         if on_check is not None:
             on_check(context)
+        # The ground under the base, not at the spawn: off a stair pyramid's top platform the ground is
+        # lower by up to the pyramid's height, and measured from the spawn a robot standing at the
+        # bottom of a 0.3 m pyramid is "below half its nominal height".
+        ground = _ground_under(terrain, x)
         if np.all(np.isfinite(x)):
             min_h, max_tilt = min(min_h, float(x[6] - ground)), max(max_tilt, tilt_deg(x[:4]))
         problem = check_posture(x, ground, nominal)
@@ -98,5 +109,5 @@ def run_monitored(sim, simulator, seconds: float, check_period: float = 0.05, st
                 break
     wall = time.perf_counter() - start
     x = state_port.Eval(sim_context)
-    return RunStats(failure, failure_time, context.get_time() - t0, wall, float(x[6] - ground), nominal,
+    return RunStats(failure, failure_time, context.get_time() - t0, wall, float(x[6] - _ground_under(terrain, x)), nominal,
                     float(min_h), max_tilt)

@@ -186,3 +186,33 @@ def test_a_stage_started_from_an_exported_controller_carries_its_record(two_stag
     assert f"the first from `{shipped / 'policy.pt'}` (itself 0.00 M samples" in readme
     # Started from a run's checkpoint (stage two) or from scratch (stage one): no such record.
     assert "started_from" not in first and "started_from" not in export_run(two_stage_run / "one", tmp_path / "x")
+
+
+def test_reevaluate_redoes_named_reports_of_a_shipped_controller(two_stage_run, tmp_path, capsys):
+    destination = tmp_path / "shipped"
+    quick = ["--segments", "1", "--seconds", "0.3", "--workers", "1"]
+    assert main(["export", str(two_stage_run / "two"), "--to", str(destination), "--evaluate", "--only",
+                 "success_80,tracking_flat", *quick, "--status", "kept", "--json"]) == 0
+    assert set(json.loads(capsys.readouterr().out)["evaluation"]) == {"success_80", "tracking_flat"}
+    assert sorted(p.name for p in (destination / "evaluation").iterdir()) == ["success_80", "tracking_flat"]
+    weights = (destination / "policy.pt").read_bytes()
+    kept = (destination / "evaluation" / "tracking_flat" / "results.json").read_text()
+    old = (destination / "evaluation" / "success_80" / "results.json").stat().st_mtime_ns
+    # In place: the named report is run again (a flat controller's stair grid too, when named), the
+    # others and the weights stay, and the README shows all of them under the exporter's status.
+    assert main(["export", "--reevaluate", str(destination), "--only", "success_80,stairs", *quick, "--json"]) == 0
+    assert set(json.loads(capsys.readouterr().out)["evaluation"]) == {"success_80", "stairs"}
+    assert (destination / "evaluation" / "success_80" / "results.json").stat().st_mtime_ns != old
+    assert (destination / "evaluation" / "tracking_flat" / "results.json").read_text() == kept
+    assert (destination / "policy.pt").read_bytes() == weights
+    readme = (destination / "README.md").read_text()
+    assert "**Status:** kept" in readme and "### stairs: `stairs`" in readme and "### tracking_flat:" in readme
+    for argv, message in [
+        (["export", "--reevaluate", str(destination), "--only", "stairs,nope"], "--only: expected names among"),
+        (["export", "--reevaluate", str(tmp_path)], "holds no policy.pt"),
+        (["export", str(two_stage_run / "two"), "--reevaluate", str(destination)], "--reevaluate: evaluates a shipped"),
+        (["export", "--to", str(destination)], "run_dir: required"),
+        (["export", str(two_stage_run / "two"), "--to", str(destination), "--only", "stairs"], "--only: only with"),
+    ]:
+        assert main(argv) == 2, argv
+        assert message in capsys.readouterr().err, argv

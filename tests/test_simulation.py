@@ -50,3 +50,30 @@ def test_bad_config_names_field():
         SimulationConfig(time_step=0.004, control_period=0.01)
     with pytest.raises(ValueError, match="discrete_contact_approximation"):
         SimulationConfig(discrete_contact_approximation="tamsi")
+
+
+def test_monitor_measures_the_base_above_the_ground_under_it():
+    # A1 standing at the foot of a 0.5 m stair pyramid whose top is the spawn: measured from the spawn
+    # ground its base (0.30 m above the ground under it) would be below half its nominal height. The
+    # 1 m gap between the pyramid tiles is flat ground at z = 0.
+    from diagrams.admission import standing_joint_targets
+    from diagrams.monitor import run_monitored
+    from models.terrain.stairs import StairsConfig, StairsTerrain
+
+    terrain = StairsTerrain(StairsConfig(max_height=0.5, num_steps=5, step_size=0.2, tile_gap=1.0))
+    morphology = reference_robot("a1")
+    sim = make_simulation_diagram(morphology, terrain=terrain)
+    xs = np.arange(0.0, 4.0, 0.01)
+    ground = xs[terrain.height(np.c_[xs, np.zeros_like(xs)]) == 0.0]
+    x = float(ground[ground < ground[0] + 1.5].mean())  # the middle of the first gap
+    assert terrain.spawn_height() == pytest.approx(0.5)
+    assert np.all(terrain.height(np.c_[np.linspace(x - 0.4, x + 0.4, 9), np.zeros(9)]) == 0.0)
+    context = sim.diagram.CreateDefaultContext()
+    sim.set_spawn_state(context, sim.spawn_positions(np.array([x, 0.0])))
+    sim.diagram.GetInputPort("joint_position_command").FixValue(context, standing_joint_targets(morphology))
+    simulator = Simulator(sim.diagram, context)
+    simulator.Initialize()
+    stats = run_monitored(sim, simulator, 1.0)
+    assert not stats.fell, stats.failure
+    assert abs(stats.final_base_height - stats.nominal_height) < 0.05
+    assert stats.min_base_height > 0.5 * stats.nominal_height

@@ -307,16 +307,28 @@ def evaluations_for(destination, terrain: bool | None = None) -> dict:
 
 
 def evaluate_shipped(destination, segments: int | None = None, seconds: float | None = None,
-                     workers: int | None = None, progress: bool = False, terrain: bool | None = None) -> dict:
+                     workers: int | None = None, progress: bool = False, terrain: bool | None = None,
+                     only=None) -> dict:
     """Run :func:`evaluations_for` on destination/policy.pt into destination/evaluation/<name>/ and
     rewrite the README with their tables; `segments`/`seconds` shrink them (tests, quick looks).
-    Returns name -> rows."""
+    `only` (names of STANDARD_EVALUATIONS or TERRAIN_EVALUATIONS) runs just those and keeps the other
+    reports, to redo a shipped controller's reports after the evaluation changed. Returns name -> rows."""
     from training.evaluation import evaluate, protocol_config, write_evaluation
 
     destination = Path(destination)
+    if not (destination / "policy.pt").is_file():
+        raise ValueError(f"destination: {destination} holds no policy.pt (ship one with ppal export first)")
     workers = (os.cpu_count() or 1) if workers is None else int(workers)
+    if only is None:
+        selected = evaluations_for(destination, terrain)
+    else:
+        known = {**STANDARD_EVALUATIONS, **TERRAIN_EVALUATIONS}
+        unknown = [name for name in only if name not in known]
+        if unknown or not only:
+            raise ValueError(f"--only: expected names among {sorted(known)}, got {list(only)!r}")
+        selected = {name: known[name] for name in only}
     out = {}
-    for name, (protocol, overrides) in evaluations_for(destination, terrain).items():
+    for name, (protocol, overrides) in selected.items():
         fields = dict(overrides)
         if segments is not None:
             fields["segments"] = int(segments)

@@ -16,7 +16,8 @@ from diagrams.commands.output import add_json_flag, emit
 def register(subparsers) -> None:
     p = subparsers.add_parser("export", help="ship a training run's checkpoint as checkpoints/<variant>/",
                               description=__doc__.splitlines()[0])
-    p.add_argument("run_dir", type=Path, help="training run directory (config.yaml, metrics.jsonl, checkpoints/)")
+    p.add_argument("run_dir", type=Path, nargs="?", default=None,
+                   help="training run directory (config.yaml, metrics.jsonl, checkpoints/)")
     p.add_argument("--iteration", type=_iteration, default=None,
                    help="which checkpoint: an iteration, or 'best' for the best policy-mean probe's "
                         "(checkpoints/best.json, runner.keep_best); default: the newest")
@@ -30,6 +31,14 @@ def register(subparsers) -> None:
     p.add_argument("--terrain", action="store_true",
                    help="with --evaluate: run TERRAIN_EVALUATIONS also for a controller trained on flat ground "
                         "(the baseline the terrain-trained ones are compared with)")
+    p.add_argument("--reevaluate", type=Path, default=None, metavar="DIR",
+                   help="instead of exporting: run the evaluations again on the controller already shipped in DIR "
+                        "(e.g. checkpoints/moral_plus after the evaluation code changed) and rewrite its README; "
+                        "its weights and training record stay as they are")
+    p.add_argument("--only", type=_names, default=None, metavar="NAMES",
+                   help="with --evaluate or --reevaluate: just these evaluations (comma-separated names of "
+                        "STANDARD_EVALUATIONS and TERRAIN_EVALUATIONS, e.g. stairs,tracking_rough); the other "
+                        "reports in the destination are kept")
     p.add_argument("--segments", type=int, default=None,
                    help="with --evaluate: segments per row (default: the protocols' 100 / 15)")
     p.add_argument("--seconds", type=float, default=None, help="with --evaluate: seconds per segment (default 20)")
@@ -50,12 +59,22 @@ def _iteration(text: str) -> int | str:
         raise argparse.ArgumentTypeError(f"must be an integer or 'best', got {text!r}") from None
 
 
+def _names(text: str) -> list[str]:
+    return [v.strip() for v in text.split(",") if v.strip()]
+
+
 def run(args) -> int:
     import yaml
 
     from diagrams.default_controller import CHECKPOINTS_DIR
     from training.export import evaluate_shipped, export_run
 
+    if args.reevaluate is not None:
+        return _reevaluate(args)
+    if args.run_dir is None:
+        raise ValueError("run_dir: required (or --reevaluate DIR to evaluate a shipped controller again)")
+    if args.only is not None and not args.evaluate:
+        raise ValueError("--only: only with --evaluate or --reevaluate")
     config = args.run_dir / "config.yaml"
     if not config.is_file():
         raise ValueError(f"run_dir: {args.run_dir} is not a training run directory (no config.yaml)")
@@ -65,15 +84,31 @@ def run(args) -> int:
         destination = destination.relative_to(Path.cwd())  # the committed README and reports name it so
     if not args.evaluate and (args.segments is not None or args.seconds is not None or args.workers is not None
                               or args.terrain):
-        raise ValueError("--segments/--seconds/--workers/--terrain: only with --evaluate")
+        raise ValueError("--segments/--seconds/--workers/--terrain: only with --evaluate or --reevaluate")
     summary = export_run(args.run_dir, destination, args.iteration, args.status)
     result = {"destination": str(destination), **summary}
     if args.evaluate:
         result["evaluation"] = evaluate_shipped(destination, args.segments, args.seconds, args.workers,
-                                                progress=not args.json, terrain=True if args.terrain else None)
+                                                progress=not args.json, terrain=True if args.terrain else None,
+                                                only=args.only)
     human = (f"exported {args.run_dir} ({summary['total_samples'] / 1e6:.2f} M samples over "
              f"{len(summary['stages'])} stage(s), {summary['total_wall_seconds'] / 3600:.1f} h) to {destination}")
     if args.evaluate:
         human += f"\nevaluation reports in {destination / 'evaluation'}; tables in {destination / 'README.md'}"
     emit(result, args.json, human)
+    return 0
+
+
+def _reevaluate(args) -> int:
+    from training.export import evaluate_shipped
+
+    if args.run_dir is not None or args.iteration is not None or args.to is not None or args.status is not None:
+        raise ValueError("--reevaluate: evaluates a shipped controller in place; run_dir, --iteration, --to and "
+                         "--status are for an export")
+    destination = args.reevaluate
+    evaluation = evaluate_shipped(destination, args.segments, args.seconds, args.workers, progress=not args.json,
+                                  terrain=True if args.terrain else None, only=args.only)
+    result = {"destination": str(destination), "evaluation": evaluation}
+    emit(result, args.json, f"evaluation reports in {destination / 'evaluation'} ({', '.join(evaluation)}); "
+                            f"tables in {destination / 'README.md'}")
     return 0
