@@ -199,7 +199,7 @@ def run(args) -> int:
         "wall_seconds": stats.wall_seconds,
         "real_time_factor": stats.real_time_factor,
         "final_base_height": stats.final_base_height,
-        # Lowest base height above the spawn ground over the run, and the steepest tilt: a gait that dips
+        # Lowest base height above the ground under it over the run, and the steepest tilt: a gait that dips
         # (bounds) below the fall line (half the nominal height) shows here even where it comes back up.
         "min_base_height": stats.min_base_height,
         "max_tilt_deg": stats.max_tilt_deg,
