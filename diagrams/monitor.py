@@ -109,5 +109,5 @@ def run_monitored(sim, simulator, seconds: float, check_period: float = 0.05, st
                 break
     wall = time.perf_counter() - start
     x = state_port.Eval(sim_context)
-    return RunStats(failure, failure_time, context.get_time() - t0, wall, float(x[6] - _ground_under(terrain, x)), nominal,
-                    float(min_h), max_tilt)
+    final_height = float(x[6] - _ground_under(terrain, x))
+    return RunStats(failure, failure_time, context.get_time() - t0, wall, final_height, nominal, float(min_h), max_tilt)

@@ -29,8 +29,8 @@ def register(subparsers) -> None:
                         "into <destination>/evaluation/ and add their tables to the README; for a controller "
                         "trained on terrain also TERRAIN_EVALUATIONS: rough-terrain tracking and the stair grid")
     p.add_argument("--terrain", action="store_true",
-                   help="with --evaluate: run TERRAIN_EVALUATIONS also for a controller trained on flat ground "
-                        "(the baseline the terrain-trained ones are compared with)")
+                   help="with --evaluate or --reevaluate: run TERRAIN_EVALUATIONS also for a controller trained on "
+                        "flat ground (the baseline the terrain-trained ones are compared with)")
     p.add_argument("--reevaluate", type=Path, default=None, metavar="DIR",
                    help="instead of exporting: run the evaluations again on the controller already shipped in DIR "
                         "(e.g. checkpoints/moral_plus after the evaluation code changed) and rewrite its README; "
@@ -40,9 +40,11 @@ def register(subparsers) -> None:
                         "STANDARD_EVALUATIONS and TERRAIN_EVALUATIONS, e.g. stairs,tracking_rough); the other "
                         "reports in the destination are kept")
     p.add_argument("--segments", type=int, default=None,
-                   help="with --evaluate: segments per row (default: the protocols' 100 / 15)")
-    p.add_argument("--seconds", type=float, default=None, help="with --evaluate: seconds per segment (default 20)")
-    p.add_argument("--workers", type=int, default=None, help="with --evaluate: worker processes (default: CPU count)")
+                   help="with --evaluate or --reevaluate: segments per row (default: the protocols' 100 / 15)")
+    p.add_argument("--seconds", type=float, default=None,
+                   help="with --evaluate or --reevaluate: seconds per segment (default 20)")
+    p.add_argument("--workers", type=int, default=None,
+                   help="with --evaluate or --reevaluate: worker processes (default: CPU count)")
     p.add_argument("--status", default=None, metavar="TEXT",
                    help="a one-paragraph verdict shown at the top of the README and kept in training.json "
                         "(e.g. 'partial: trained on 40 %% of the command ranges'); it survives --evaluate")
