@@ -67,7 +67,8 @@ def posture_causes(base_height, cos_tilt, nominal_height, min_height: float = FA
     """The posture-termination cause of each robot ("base_low", "base_tilt" or ""), by the
     evaluations' fall rule (diagrams/monitor.check_posture): the base below `min_height` (the
     evaluations: half) of its nominal standing height or tilted over MAX_TILT_DEG. `base_height` is
-    the base above the terrain under it (the reward's, and the monitor's); `cos_tilt` is the cosine of the angle between the base and world z axes."""
+    the base above the terrain under it (the reward's, and the monitor's); `cos_tilt` is the cosine
+    of the angle between the base and world z axes."""
     base_height, cos_tilt, nominal_height = np.broadcast_arrays(
         *(np.asarray(a, float) for a in (base_height, cos_tilt, nominal_height)))
     low = base_height < min_height * nominal_height

@@ -33,5 +33,10 @@ def emit(result: dict, as_json: bool, human: str) -> None:
         print(human)
 
 
+def comma_names(text: str) -> list[str]:
+    """The names of a comma-separated flag value (`--robots a1,anymal_c`), blanks dropped."""
+    return [v.strip() for v in text.split(",") if v.strip()]
+
+
 def add_json_flag(parser) -> None:
     parser.add_argument("--json", action="store_true", help="print one JSON object on stdout and nothing else")

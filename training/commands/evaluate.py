@@ -12,7 +12,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from diagrams.commands.output import add_json_flag, emit
+from diagrams.commands.output import add_json_flag, comma_names, emit
 
 
 def _floats(text: str) -> list[float]:
@@ -20,10 +20,6 @@ def _floats(text: str) -> list[float]:
         return [float(v) for v in text.split(",") if v.strip()]
     except ValueError:
         raise ValueError(f"expected comma-separated numbers, got {text!r}") from None
-
-
-def _names(text: str) -> list[str]:
-    return [v.strip() for v in text.split(",") if v.strip()]
 
 
 def register(subparsers) -> None:
@@ -69,10 +65,10 @@ def _overrides(args) -> dict:
         out.update(_read_config(args.config))
     flags = {"segments": args.segments, "segment_seconds": args.seconds, "range_fraction": args.range_fraction,
              "seed": args.seed, "time_step": args.time_step}
-    lists = {"parameters": (args.sweep, _names), "added_mass_fractions": (args.mass_fractions, _floats),
+    lists = {"parameters": (args.sweep, comma_names), "added_mass_fractions": (args.mass_fractions, _floats),
              "push_speeds": (args.push_speeds, _floats), "frictions": (args.frictions, _floats),
              "max_heights": (args.stair_heights, _floats), "step_sizes": (args.stair_steps, _floats),
-             "terrains": (args.terrains, _names), "payloads": (args.payloads, _floats)}
+             "terrains": (args.terrains, comma_names), "payloads": (args.payloads, _floats)}
     protocol_fields = {"sweep": {"parameters", "added_mass_fractions", "push_speeds", "frictions"},
                        "stairs": {"max_heights", "step_sizes"}, "tracking": {"terrains", "payloads"}}
     out.update({k: v for k, v in flags.items() if v is not None})
@@ -109,7 +105,7 @@ def run(args) -> int:
         raise ValueError(f"--workers: must be >= 1, got {workers}")
     overrides = _overrides(args)
     config = protocol_config(args.protocol, **overrides)
-    robots = None if args.robots is None else _names(args.robots)
+    robots = None if args.robots is None else comma_names(args.robots)
     evaluation = evaluate(args.protocol, args.checkpoint, robots, config, workers=workers,
                           progress=not (args.no_progress or args.json))
     paths = write_evaluation(evaluation, args.out)

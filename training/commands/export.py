@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from diagrams.commands.output import add_json_flag, emit
+from diagrams.commands.output import add_json_flag, comma_names, emit
 
 
 def register(subparsers) -> None:
@@ -35,7 +35,7 @@ def register(subparsers) -> None:
                    help="instead of exporting: run the evaluations again on the controller already shipped in DIR "
                         "(e.g. checkpoints/moral_plus after the evaluation code changed) and rewrite its README; "
                         "its weights and training record stay as they are")
-    p.add_argument("--only", type=_names, default=None, metavar="NAMES",
+    p.add_argument("--only", type=comma_names, default=None, metavar="NAMES",
                    help="with --evaluate or --reevaluate: just these evaluations (comma-separated names of "
                         "STANDARD_EVALUATIONS and TERRAIN_EVALUATIONS, e.g. stairs,tracking_rough); the other "
                         "reports in the destination are kept")
@@ -61,15 +61,11 @@ def _iteration(text: str) -> int | str:
         raise argparse.ArgumentTypeError(f"must be an integer or 'best', got {text!r}") from None
 
 
-def _names(text: str) -> list[str]:
-    return [v.strip() for v in text.split(",") if v.strip()]
-
-
 def run(args) -> int:
     import yaml
 
     from diagrams.default_controller import CHECKPOINTS_DIR
-    from training.export import evaluate_shipped, export_run
+    from training.export import export_run
 
     if args.reevaluate is not None:
         return _reevaluate(args)
@@ -90,9 +86,7 @@ def run(args) -> int:
     summary = export_run(args.run_dir, destination, args.iteration, args.status)
     result = {"destination": str(destination), **summary}
     if args.evaluate:
-        result["evaluation"] = evaluate_shipped(destination, args.segments, args.seconds, args.workers,
-                                                progress=not args.json, terrain=True if args.terrain else None,
-                                                only=args.only)
+        result["evaluation"] = _evaluate(args, destination)
     human = (f"exported {args.run_dir} ({summary['total_samples'] / 1e6:.2f} M samples over "
              f"{len(summary['stages'])} stage(s), {summary['total_wall_seconds'] / 3600:.1f} h) to {destination}")
     if args.evaluate:
@@ -101,15 +95,20 @@ def run(args) -> int:
     return 0
 
 
-def _reevaluate(args) -> int:
+def _evaluate(args, destination) -> dict:
+    """The shipped-controller evaluations --evaluate and --reevaluate run, as their flags ask."""
     from training.export import evaluate_shipped
 
+    return evaluate_shipped(destination, args.segments, args.seconds, args.workers, progress=not args.json,
+                            terrain=True if args.terrain else None, only=args.only)
+
+
+def _reevaluate(args) -> int:
     if args.run_dir is not None or args.iteration is not None or args.to is not None or args.status is not None:
         raise ValueError("--reevaluate: evaluates a shipped controller in place; run_dir, --iteration, --to and "
                          "--status are for an export")
     destination = args.reevaluate
-    evaluation = evaluate_shipped(destination, args.segments, args.seconds, args.workers, progress=not args.json,
-                                  terrain=True if args.terrain else None, only=args.only)
+    evaluation = _evaluate(args, destination)
     result = {"destination": str(destination), "evaluation": evaluation}
     emit(result, args.json, f"evaluation reports in {destination / 'evaluation'} ({', '.join(evaluation)}); "
                             f"tables in {destination / 'README.md'}")

@@ -18,7 +18,7 @@ import signal
 import time
 from pathlib import Path
 
-from diagrams.commands.output import add_json_flag, emit
+from diagrams.commands.output import add_json_flag, comma_names, emit
 
 
 def register(subparsers) -> None:
@@ -72,9 +72,9 @@ def _resolve(args):
     if args.variant is not None:
         env = dataclasses.replace(env, variant=args.variant)
     if args.robots is not None:
-        env = dataclasses.replace(env, robots=[r.strip() for r in args.robots.split(",") if r.strip()])
+        env = dataclasses.replace(env, robots=comma_names(args.robots))
     if args.terrains is not None:
-        env = dataclasses.replace(env, terrain_kinds=[k.strip() for k in args.terrains.split(",") if k.strip()])
+        env = dataclasses.replace(env, terrain_kinds=comma_names(args.terrains))
     if args.vectorized is not None:
         env = dataclasses.replace(env, vectorized=args.vectorized)
     overrides = {"iterations": args.iterations, "num_envs": args.envs, "steps_per_env": args.steps,

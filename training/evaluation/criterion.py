@@ -5,7 +5,8 @@ A segment succeeds when both hold:
 1. **No failure** for its whole duration, as the monitor defines it
    (diagrams/monitor.py): finite state, no ground contact of a non-foot
    geometry, no self-collision, base above half its nominal standing height
-   (measured from the ground under the base), base tilt at most 30 degrees. The first failure ends the segment.
+   (measured from the ground under the base), base tilt at most 30 degrees.
+   The first failure ends the segment.
 2. **Tracking**: for every command interval (the command is resampled every
    ``resample_period``), over the samples taken ``settle_time`` or more after
    the interval began, the mean planar velocity error
