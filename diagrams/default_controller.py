@@ -14,6 +14,12 @@ DEFAULT_VARIANT = "moral_plus"  # blind actor: deploys without a height scanner
 CHECKPOINTS_DIR = Path(__file__).resolve().parents[1] / "checkpoints"
 
 
+TERRAIN_SUFFIX = "_terrain"
+"""A variant's controller trained on the terrain mix ships beside its flat one, in
+``checkpoints/<variant>_terrain/``; the flat ``checkpoints/<variant>/`` stays the default, because it
+tracks the demo's commands best on the flat ground the demo walks on (docs/training.md)."""
+
+
 def shipped_checkpoint(variant_name: str) -> Path:
     return CHECKPOINTS_DIR / variant_name / "policy.pt"
 

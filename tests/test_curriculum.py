@@ -13,6 +13,7 @@ from models.reference_robots import reference_robot
 from models.sampling import SAMPLING_FACTOR_NAMES, morphology_from_factors, sampling_factor_bounds
 from models.terrain.factory import CONFIG_TYPES, terrain_from_config, terrain_parameter_bounds
 from models.terrain.params import TABLE
+from systems.velocity_command_source import CommandRanges, draw_command
 from training.curriculum import (
     ID_BLOCK,
     TERRAIN_ID_BASE,
@@ -29,7 +30,6 @@ from training.curriculum import (
     slow_linear_commands,
     tracking_indicators,
 )
-from systems.velocity_command_source import CommandRanges, draw_command
 
 NAN = math.nan
 
@@ -234,6 +234,41 @@ def test_all_zero_weights_keep_every_particle():
     pf.update({int(i): (0.1, 0.1) for i in ids})
     np.testing.assert_array_equal(pf.particles, before)
     np.testing.assert_array_equal(pf.ids, ids)
+
+
+def test_nearest_when_none_in_band_weights_by_distance_to_the_band():
+    # Terrain filter (gamma 0): every scored particle below the band [0.45, 0.95]. Distances
+    # 0.45-0.16 = 0.29, 0.35, 0.41, 0.45 (max) -> c = 1 - d / 0.45; the unscored one takes the mean.
+    pf = _pf(p=5, zero_weight=0.0, nearest_when_none_in_band=True, walk_fraction=0.0, fresh_fraction=0.0)
+    ids, before = pf.ids, pf.particles
+    scores = {int(ids[0]): (0.16, NAN), int(ids[1]): (0.10, NAN), int(ids[2]): (0.04, NAN),
+              int(ids[3]): (0.0, NAN)}
+    w, stats = pf.weights(scores)
+    c = [0.16 / 0.45, 0.10 / 0.45, 0.04 / 0.45, 0.0]
+    np.testing.assert_allclose(w, 0.5 * np.array([*c, np.mean(c)]))
+    assert stats["nearest"] == 1
+    summary = pf.update(scores)
+    # The farthest (Tr 0) is replaced; the nearest keeps its slot and id and gains a copy.
+    assert summary["resampled"] >= 1 and pf.ids[0] == ids[0]
+    assert not any(np.array_equal(row, before[3]) for row in pf.particles)
+    assert sum(np.array_equal(row, before[0]) for row in pf.particles) >= 2
+    # Above the band the hardest-to-track (the lowest score) is the nearest.
+    pf = _pf(p=5, zero_weight=0.0, nearest_when_none_in_band=True)
+    ids = pf.ids
+    w, _ = pf.weights({int(ids[0]): (0.97, NAN), int(ids[1]): (1.0, NAN)})
+    np.testing.assert_allclose(w[:2], [0.5 * (1 - 0.02 / 0.05), 0.0])
+    # One particle in the band: the paper's rule as before, nothing else weighted.
+    w, stats = pf.weights({int(ids[0]): (0.5, NAN), int(ids[1]): (0.1, NAN)})
+    np.testing.assert_allclose(w[:2], [0.5, 0.0])
+    assert stats["nearest"] == 0
+    # Off (the paper's reading), or every score as far from the band: every particle kept.
+    off = _pf(p=5, zero_weight=0.0, walk_fraction=0.0, fresh_fraction=0.0)
+    off.update({int(i): (0.1, NAN) for i in off.ids})
+    np.testing.assert_array_equal(off.particles, before)
+    w, stats = pf.weights({int(i): (0.1, NAN) for i in pf.ids})
+    assert not np.any(w > 0) and stats["nearest"] == 0
+    with pytest.raises(ValueError, match="nearest_when_none_in_band: must be a bool"):
+        ParticleFilterConfig(nearest_when_none_in_band="yes")
 
 
 @pytest.mark.parametrize("p, walk, fresh, n_walk, n_fresh", [(30, 0.1, 0.4, 3, 12), (12, 0.4, 0.1, 5, 1),

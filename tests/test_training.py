@@ -4,6 +4,7 @@ resume, a worker killed mid-iteration, and the Ray backend."""
 import dataclasses
 import json
 import os
+import shutil
 import signal
 from pathlib import Path
 
@@ -247,6 +248,28 @@ def test_smoke_training_checkpoints_and_resumes(tmp_path, capsys):
                 continue
             assert torch.equal(runner.networks.state_dict()[name], value), name
         assert runner.iteration == 0 and load_config(tmp_path / "second" / "config.yaml") == init
+
+    # runner.init_curricula: the new run also continues the curricula where that run left them, under its
+    # own curriculum settings; a checkpoint without its state file, or of other robots, is refused.
+    carry = dataclasses.replace(init, runner=dataclasses.replace(init.runner, init_curricula=True))
+    with Runner(carry, tmp_path / "third", log=lambda m: None) as runner:
+        saved = json.loads(saved_state["curricula"])
+        plain = lambda d: json.loads(json.dumps(d, default=lambda x: x.tolist()))  # noqa: E731
+        assert plain(runner.robot_curriculum.state_dict()) == saved["robots"]
+        assert plain(runner.terrain_curriculum.state_dict()) == saved["terrains"]
+        assert runner.seconds_since_curriculum_update == saved_state["seconds_since_curriculum_update"]
+        assert runner.iteration == 0 and runner.curriculum_updates == 0
+    lone = tmp_path / "lone" / "model_000002.pt"
+    lone.parent.mkdir()
+    shutil.copy(run_dir / "checkpoints" / "model_000002.pt", lone)
+    with pytest.raises(ValueError, match="runner.init_curricula: needs a run checkpoint model_N.pt with its state"):
+        Runner(dataclasses.replace(carry, runner=dataclasses.replace(carry.runner, init_checkpoint=str(lone))),
+               tmp_path / "fourth", log=lambda m: None)
+    other = dataclasses.replace(carry, env=dataclasses.replace(carry.env, robots=["a1"]))
+    with pytest.raises(ValueError, match="runner.init_curricula: .* do not fit this run's robots"):
+        Runner(other, tmp_path / "fifth", log=lambda m: None)
+    with pytest.raises(ValueError, match="runner.init_curricula: needs runner.init_checkpoint"):
+        dataclasses.replace(init.runner, init_checkpoint="", init_curricula=True)
 
     # A crash during iteration 2's checkpoint: its files never made it (an atomic write leaves at most a
     # temporary file), its metrics line did. The resume starts from iteration 1 and the record stays one run.

@@ -151,6 +151,12 @@ class RunnerConfig:
     normaliser start fresh (seeded by runner.seed). init_checkpoint may then be of any variant whose
     actor reads this run's actor input (moral_plus or moral for a moral_blind run: the same blind
     actor, a critic without the scan H; training/warm_start.py). Pair it with critic_warmup_iterations."""
+    init_curricula: bool = False
+    """Also continue the curricula of init_checkpoint's run (its state_N.pt beside model_N.pt: robot and
+    terrain particles, SRs, the tracking scores since their last update), under this config's curriculum
+    settings, instead of fresh draws; the robots, terrain kinds and filter sizes must match. A stage
+    that changes a curriculum rule then acts on the configurations its predecessor reached, not on
+    the SR_0 draws that every new stage would otherwise spend its first updates leaving."""
     critic_warmup_iterations: int = 0
     """The first this many iterations of a run fit only the critic (and the estimator): the actor does
     not move (training/ppo.py:update critic_only), so a fresh critic's arbitrary first advantages do not
@@ -191,6 +197,9 @@ class RunnerConfig:
             raise ValueError("runner.init_widen_actor: needs runner.init_checkpoint (the blind checkpoint to widen)")
         if self.init_fresh_critic and not self.init_checkpoint:
             raise ValueError("runner.init_fresh_critic: needs runner.init_checkpoint (the checkpoint whose actor to take)")
+        if self.init_curricula and not self.init_checkpoint:
+            raise ValueError("runner.init_curricula: needs runner.init_checkpoint (the run checkpoint whose "
+                             "curricula to continue)")
         if self.init_fresh_critic and self.init_widen_actor:
             raise ValueError("runner.init_fresh_critic: cannot be combined with runner.init_widen_actor (the widening "
                              "keeps the source's critic); set one of them")

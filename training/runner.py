@@ -42,7 +42,13 @@ from systems.checkpoint import atomic_torch_save, load_checkpoint, save_checkpoi
 from systems.networks import NetworkConfig, make_networks
 from systems.reward_terms import REWARD_TERMS
 from training.best_checkpoint import BestProbe
-from training.checkpoint_files import checkpoint_file, checkpoint_iterations, latest_checkpoint
+from training.checkpoint_files import (
+    checkpoint_file,
+    checkpoint_iterations,
+    latest_checkpoint,
+    state_beside,
+    truncate_metrics,
+)
 from training.config import TrainConfig, config_to_dict, load_config, save_config
 from training.controller_policy import ControllerPolicy
 from training.curriculum import TrackingScores, skip_slow_commands
@@ -90,6 +96,8 @@ class Runner:
         else:
             if r.init_checkpoint:
                 initialise_from_checkpoint(self.networks, r.init_checkpoint, r, self.log)
+            if r.init_curricula:
+                self._continue_curricula(Path(r.init_checkpoint))
             save_config(config, self.run_dir / "config.yaml")
         sizes = {"actor": self.networks.actor.mlp.input_size, "critic": self.networks.critic.mlp.input_size,
                  "history": HISTORY_SIZE}
@@ -319,6 +327,30 @@ class Runner:
             for prefix in ("model", "state"):
                 checkpoint_file(self.checkpoint_dir, i, prefix).unlink(missing_ok=True)
 
+    def _load_curricula(self, state: dict) -> None:
+        """The curricula of a state checkpoint: particles, SRs, the tracking scores gathered since their
+        last update and the time since it."""
+        curricula = json.loads(state["curricula"])
+        self.robot_curriculum.load_state_dict(curricula["robots"])
+        self.terrain_curriculum.load_state_dict(curricula["terrains"])
+        self.robot_scores.load_state_dict(curricula["robot_scores"])
+        self.terrain_scores.load_state_dict(curricula["terrain_scores"])
+        self.seconds_since_curriculum_update = float(state["seconds_since_curriculum_update"])
+
+    def _continue_curricula(self, model_path: Path) -> None:
+        """runner.init_curricula: the curricula as init_checkpoint's run left them (its state_N.pt beside
+        model_N.pt), under this run's curriculum settings."""
+        state_path = state_beside(model_path)
+        if state_path is None:
+            raise ValueError(f"runner.init_curricula: needs a run checkpoint model_N.pt with its state_N.pt "
+                             f"beside it; {model_path} has none (a shipped policy.pt carries no curricula)")
+        try:
+            self._load_curricula(torch.load(state_path, weights_only=True))
+        except (KeyError, ValueError) as e:
+            raise ValueError(f"runner.init_curricula: {state_path}'s curricula do not fit this run's robots, "
+                             f"terrain kinds and filter sizes: {e}") from e
+        self.log(f"curricula continued from {state_path}")
+
     def _restore(self) -> None:
         i = latest_checkpoint(self.run_dir)
         if i is None:
@@ -328,34 +360,17 @@ class Runner:
         self.networks.train()
         state = torch.load(checkpoint_file(self.checkpoint_dir, i, "state"), weights_only=True)
         self.ppo.load_state_dict(state["ppo"])
-        curricula = json.loads(state["curricula"])
-        self.robot_curriculum.load_state_dict(curricula["robots"])
-        self.terrain_curriculum.load_state_dict(curricula["terrains"])
-        self.robot_scores.load_state_dict(curricula["robot_scores"])
-        self.terrain_scores.load_state_dict(curricula["terrain_scores"])
+        self._load_curricula(state)
         self.rng.bit_generator.state = json.loads(state["rng"])
-        self.seconds_since_curriculum_update = float(state["seconds_since_curriculum_update"])
         self.curriculum_updates = int(state["curriculum_updates"])
         self.iteration = int(state["iteration"])
-        self._truncate_metrics()
+        truncate_metrics(self.run_dir / "metrics.jsonl", self.iteration)
         self.best.restore(self.iteration)
         self.log(f"resumed {self.run_dir} at iteration {self.iteration}")
         # config.yaml keeps the run's start; what a resume may change (how it executes) goes on record here.
         r = self.config.runner
         self._event(f"resumed with workers={r.workers} backend={r.backend} vectorized={self.config.env.vectorized} "
                     f"iterations={r.iterations} mean_probe_every={r.mean_probe_every}")
-
-    def _truncate_metrics(self) -> None:
-        """Drop metrics of iterations after the checkpoint resumed from (a crash can leave some): the
-        record then reads as one run."""
-        path = self.run_dir / "metrics.jsonl"
-        if not path.exists():
-            return
-        kept = [line for line in path.read_text().splitlines()
-                if line.strip() and json.loads(line).get("iteration", 0) <= self.iteration]
-        tmp = path.with_suffix(".jsonl.tmp")
-        tmp.write_text("".join(line + "\n" for line in kept))
-        tmp.replace(path)
 
     def close(self) -> None:
         self.pool.close()

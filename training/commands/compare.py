@@ -16,19 +16,22 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("compare", help="the shipped controllers' evaluations side by side (paper layout)",
                               description=__doc__.splitlines()[0])
     p.add_argument("controllers", type=Path, nargs="*",
-                   help="exported controller directories (default: every checkpoints/<variant>/ with "
-                        "evaluation reports, in the order moral, moral_blind, moral_plus, ppal)")
+                   help="exported controller directories (default: every checkpoints/<variant>/ and "
+                        "checkpoints/<variant>_terrain/ with evaluation reports, in the order moral, "
+                        "moral_blind, moral_plus, ppal, each flat one before its terrain one)")
     p.add_argument("--out", type=Path, default=None, help="write the Markdown page here (default: print it)")
     add_json_flag(p)
     p.set_defaults(func=run)
 
 
 def default_controllers() -> list[Path]:
-    """The repository's shipped controllers that have evaluation reports, in the variants' order."""
-    from diagrams.default_controller import CHECKPOINTS_DIR
+    """The repository's shipped controllers that have evaluation reports, in the variants' order, each
+    variant's flat directory before its terrain one (diagrams/default_controller.TERRAIN_SUFFIX)."""
+    from diagrams.default_controller import CHECKPOINTS_DIR, TERRAIN_SUFFIX
     from systems.variants import VARIANTS
 
-    found = [CHECKPOINTS_DIR / v for v in VARIANTS if (CHECKPOINTS_DIR / v / "evaluation").is_dir()]
+    names = [name for v in VARIANTS for name in (v, v + TERRAIN_SUFFIX)]
+    found = [CHECKPOINTS_DIR / n for n in names if (CHECKPOINTS_DIR / n / "evaluation").is_dir()]
     # Relative to the working directory where it lies below it, so a committed page names no machine's paths.
     return [d.relative_to(Path.cwd()) if d.is_relative_to(Path.cwd()) else d for d in found]
 

@@ -64,6 +64,14 @@ class ParticleFilterConfig:
     the ranges a perfect tracker scores at most 0.77 (0.85 at the full ranges), and a filter's band and
     the terrain SR's Tr_high 0.7 then measure the command mix more than the world. Ours; False is the
     paper's reading."""
+    nearest_when_none_in_band: bool = False
+    """When particles have scores but none has one inside the band (every weight 0), weight each by how
+    near the band its scores lie, ``w_i = 1/2 (c_lin + gamma c_zero)``, ``c = 1 - d / max_j d_j`` with d a
+    score's distance to the band (the farthest gets 0), instead of keeping every particle as the
+    paper's rule does (uniform weights). Seen in training: A1's and Aliengo's 12 stair configurations
+    all scoring Tr_lin 0.0-0.16 on 3-13 cm steps, held there update after update because the fresh
+    draws at the pair's SR are as steep; this resamples toward the gentlest of them (or, when all
+    score above the band, the hardest). Ours; False is the paper's reading."""
     max_admission_tries: int = 10
     """Walk or fresh candidates tried per slot when an admission test rejects them; after that the
     slot keeps its resampled particle."""
@@ -91,6 +99,8 @@ class ParticleFilterConfig:
             raise ValueError(f"falls_forfeit_episode: must be a bool, got {self.falls_forfeit_episode!r}")
         if not isinstance(self.skip_slow_commands, (bool, np.bool_)):
             raise ValueError(f"skip_slow_commands: must be a bool, got {self.skip_slow_commands!r}")
+        if not isinstance(self.nearest_when_none_in_band, (bool, np.bool_)):
+            raise ValueError(f"nearest_when_none_in_band: must be a bool, got {self.nearest_when_none_in_band!r}")
         _check_int("max_admission_tries", self.max_admission_tries, 1, 10000)
 
     def count(self, fraction: float) -> int:
@@ -124,7 +134,8 @@ class ParticleFilterCurriculum:
     - **Resampling**: systematic (low variance). Each particle that draws at least one copy keeps
       its own slot (and id); extra copies fill the slots of particles that drew none. If all
       weights are zero nothing is preferred and every particle keeps its slot, which is the exact
-      outcome of systematic resampling under uniform weights.
+      outcome of systematic resampling under uniform weights; with ``nearest_when_none_in_band``
+      scored particles that all miss the band are weighted by their nearness to it instead.
     - **Walks** (``round(n_w P)`` distinct random slots): the particle moves by u (x_nn - x),
       u ~ U(0, walk_reach), toward and possibly past its nearest *distinct* neighbour (copies at
       distance 0 are skipped) in the space normalised by the bounds, then is clipped to the bounds.
@@ -235,7 +246,24 @@ class ParticleFilterCurriculum:
             ind[~have, k] = neutral
         w = 0.5 * (ind[:, 0] + self.config.zero_weight * ind[:, 1])
         stats["scored"] = int(np.sum(np.any(np.isfinite(tr), axis=1)))
+        stats["nearest"] = 0
+        if self.config.nearest_when_none_in_band and stats["scored"] and not np.any(w > 0):
+            w = self._nearness(tr, lo, hi)
+            stats["nearest"] = int(np.any(w > 0))
         return w, stats
+
+    def _nearness(self, tr: np.ndarray, lo: float, hi: float) -> np.ndarray:
+        """nearest_when_none_in_band's weights: per term c = 1 - d / max_j d_j over the particles with
+        data (d: distance of the score to [lo, hi]); particles without data take the mean, as above."""
+        c = np.zeros_like(tr)
+        for k in range(2):
+            have = np.isfinite(tr[:, k])
+            if not have.any():
+                continue
+            d = np.maximum(lo - tr[have, k], 0.0) + np.maximum(tr[have, k] - hi, 0.0)
+            c[have, k] = 1.0 - d / d.max() if d.max() > 0 else 0.0
+            c[~have, k] = float(np.mean(c[have, k]))
+        return 0.5 * (c[:, 0] + self.config.zero_weight * c[:, 1])
 
     def _systematic_sources(self, w: np.ndarray) -> np.ndarray:
         """Source particle of every slot after systematic resampling (survivors keep their slot)."""

@@ -65,7 +65,15 @@ class ShippedResults:
 
     @property
     def label(self) -> str:
-        return VARIANT_LABELS.get(self.variant, self.variant)
+        """The paper's name of the variant; a directory named other than the variant adds its suffix
+        (``checkpoints/moral_plus_terrain`` -> "MorAL+ terrain"), so two controllers of one variant
+        stay apart on the page."""
+        name = VARIANT_LABELS.get(self.variant, self.variant)
+        directory = self.directory.name
+        if directory == self.variant:
+            return name
+        suffix = directory.removeprefix(self.variant + "_") if directory.startswith(self.variant + "_") else directory
+        return f"{name} {suffix.replace('_', ' ')}"
 
 
 def load_shipped(directory) -> ShippedResults:
