@@ -190,6 +190,8 @@ class Runner:
             for key, s in terrain_summary.items():
                 if key.split("/")[1] in kinds:
                     out[f"curriculum/{key}/tr_lin_mean"] = s["tr_lin_mean"]
+                    if terrain_pf.nearest_when_none_in_band:  # 1: every scored configuration missed the band
+                        out[f"curriculum/{key}/nearest"] = s["nearest"]
         for key, s in self.terrain_curriculum.summary().items():
             if key.split("/")[1] in self.config.env.terrain_kinds:
                 out[f"curriculum/{key}/sr"] = s["sr"]
