@@ -276,3 +276,11 @@ def config_from_dict(data: dict) -> TrainConfig:
     config = yaml_load_typed(schema=TrainConfig, data=yaml.safe_dump(data))
     validate(config)
     return config
+
+
+def resume_config(run_dir) -> TrainConfig:
+    """The config a run directory started with (RUN_DIR/config.yaml), which ``--resume`` keeps."""
+    path = Path(run_dir) / "config.yaml"
+    if not path.is_file():
+        raise ValueError(f"--resume: {run_dir} has no config.yaml (not a run directory)")
+    return load_config(path)

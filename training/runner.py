@@ -49,7 +49,7 @@ from training.checkpoint_files import (
     state_beside,
     truncate_metrics,
 )
-from training.config import TrainConfig, config_to_dict, load_config, save_config
+from training.config import TrainConfig, config_to_dict, save_config
 from training.controller_policy import ControllerPolicy
 from training.curriculum import TrackingScores, skip_slow_commands
 from training.env import TERMINATION_CAUSES
@@ -394,10 +394,3 @@ def _plain(value):
     if isinstance(value, (np.floating,)):
         return float(value)
     raise TypeError(f"not JSON-able: {type(value).__name__}")
-
-
-def resume_config(run_dir) -> TrainConfig:
-    path = Path(run_dir) / "config.yaml"
-    if not path.is_file():
-        raise ValueError(f"--resume: {run_dir} has no config.yaml (not a run directory)")
-    return load_config(path)

@@ -56,8 +56,7 @@ def register(subparsers) -> None:
 
 
 def _resolve(args):
-    from training.config import load_config, named_config, validate
-    from training.runner import resume_config
+    from training.config import load_config, named_config, resume_config, validate
 
     if args.resume is not None:
         forbidden = [name for name in ("envs", "steps", "seed", "variant", "robots", "terrains", "init_checkpoint")
