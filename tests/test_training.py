@@ -254,9 +254,10 @@ def test_smoke_training_checkpoints_and_resumes(tmp_path, capsys):
     carry = dataclasses.replace(init, runner=dataclasses.replace(init.runner, init_curricula=True))
     with Runner(carry, tmp_path / "third", log=lambda m: None) as runner:
         saved = json.loads(saved_state["curricula"])
-        plain = lambda d: json.loads(json.dumps(d, default=lambda x: x.tolist()))  # noqa: E731
+        plain = lambda d: json.loads(json.dumps(d, default=lambda x: x.tolist()))
         assert plain(runner.robot_curriculum.state_dict()) == saved["robots"]
         assert plain(runner.terrain_curriculum.state_dict()) == saved["terrains"]
+        assert plain(runner.robot_scores.state_dict()) == saved["robot_scores"]
         assert runner.seconds_since_curriculum_update == saved_state["seconds_since_curriculum_update"]
         assert runner.iteration == 0 and runner.curriculum_updates == 0
     lone = tmp_path / "lone" / "model_000002.pt"

@@ -72,8 +72,7 @@ class ShippedResults:
         directory = self.directory.name
         if directory == self.variant:
             return name
-        suffix = directory.removeprefix(self.variant + "_") if directory.startswith(self.variant + "_") else directory
-        return f"{name} {suffix.replace('_', ' ')}"
+        return f"{name} {directory.removeprefix(self.variant + '_').replace('_', ' ')}"
 
 
 def load_shipped(directory) -> ShippedResults:
