@@ -216,3 +216,36 @@ def test_reevaluate_redoes_named_reports_of_a_shipped_controller(two_stage_run, 
     ]:
         assert main(argv) == 2, argv
         assert message in capsys.readouterr().err, argv
+
+
+def test_set_status_changes_the_verdict_and_keeps_weights_and_reports(two_stage_run, tmp_path, capsys):
+    destination = tmp_path / "shipped"
+    assert main(["export", str(two_stage_run / "two"), "--to", str(destination), "--evaluate", "--only",
+                 "tracking_flat", "--segments", "1", "--seconds", "0.3", "--workers", "1", "--status", "first"]) == 0
+    capsys.readouterr()
+    report = (destination / "evaluation" / "tracking_flat" / "results.json").read_text()
+    before, _, _ = load_checkpoint(destination / "policy.pt")
+    assert main(["export", "--set-status", str(destination), "--status", "second, after more probes", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["status"] == "second, after more probes"
+    networks, _, extra = load_checkpoint(destination / "policy.pt")
+    for name, value in before.state_dict().items():
+        assert torch.equal(networks.state_dict()[name], value), name
+    assert extra["training"] == json.loads((destination / "training.json").read_text())
+    assert extra["training"]["status"] == "second, after more probes"
+    assert (destination / "evaluation" / "tracking_flat" / "results.json").read_text() == report
+    readme = (destination / "README.md").read_text()
+    assert "**Status:** second, after more probes" in readme and "first" not in readme.split("## How")[0]
+    assert "### tracking_flat:" in readme
+    assert main(["export", "--set-status", str(destination), "--status", ""]) == 0
+    assert "**Status:**" not in (destination / "README.md").read_text()
+    # A record edited by hand on one side only is refused, so the two never silently part.
+    (destination / "training.json").write_text(json.dumps({**extra["training"], "variant": "x"}))
+    for argv, message in [
+        (["export", "--set-status", str(destination), "--status", "t"], "training record differs from training.json"),
+        (["export", "--set-status", str(tmp_path), "--status", "t"], "holds no policy.pt"),
+        (["export", "--set-status", str(destination)], "--set-status: needs --status TEXT"),
+        (["export", str(two_stage_run / "two"), "--set-status", str(destination), "--status", "t"],
+         "(got run_dir)"),
+    ]:
+        assert main(argv) == 2, argv
+        assert message in capsys.readouterr().err, argv

@@ -649,3 +649,33 @@ def test_the_probe_rolls_out_the_mean_whatever_the_action_std():
     fresh = probe_policy_mean(config, make_networks("moral_plus", 0), snapshot, 0)
     assert results[0]["policy_mean/planar_speed_ratio"] > 0.4
     assert fresh["policy_mean/planar_speed_ratio"] < 0.2
+
+
+def test_terrain_weights_set_the_lottery_and_bad_weights_are_named(tmp_path):
+    from models.terrain.factory import CONFIG_TYPES, TERRAIN_KINDS
+    from training.worker import draw_world, terrain_lottery
+
+    env = _tiny_config().env
+    kinds, p = terrain_lottery(TERRAIN_KINDS)  # empty weights: the paper's lottery
+    assert kinds == list(TERRAIN_KINDS) and p == pytest.approx([0.1, 0.3, 0.3, 0.3])
+    weights = {"flat": 2.0, "slope": 1.0, "stairs": 1.0, "hilly": 0.0}
+    env = dataclasses.replace(env, terrain_kinds=list(TERRAIN_KINDS), terrain_weights=weights)
+    kinds, p = terrain_lottery(env.terrain_kinds, env.terrain_weights)
+    assert p == pytest.approx([0.5, 0.25, 0.25, 0.0])
+    # The worlds a worker draws follow it (one configuration per kind; the robot entry is not built).
+    curriculum = {"robots": {"a1": [(0, None)]},
+                  "terrains": {"a1": {k: [(10 + i, CONFIG_TYPES[k]())] for i, k in enumerate(TERRAIN_KINDS)}}}
+    rng = np.random.default_rng(0)
+    drawn = [draw_world(rng, curriculum, kinds, p).terrain_kind for _ in range(2000)]
+    freq = {k: drawn.count(k) / len(drawn) for k in TERRAIN_KINDS}
+    # Binomial std at p = 0.5, n = 2000 is 0.011: 0.05 is a loose bound.
+    assert freq == pytest.approx({"flat": 0.5, "slope": 0.25, "stairs": 0.25, "hilly": 0.0}, abs=0.05)
+    # Through YAML and a saved run config.
+    config = dataclasses.replace(_tiny_config(), env=env)
+    assert config_from_dict(config_to_dict(config)).env.terrain_weights == weights
+    for bad, message in [({"flat": 1.0}, "one weight per kind of env.terrain_kinds"),
+                         ({**weights, "hilly": -1.0}, "must be finite and >= 0"),
+                         ({**weights, "flat": float("nan")}, "must be finite and >= 0"),
+                         (dict.fromkeys(TERRAIN_KINDS, 0.0), "at least one weight must be > 0")]:
+        with pytest.raises(ValueError, match=f"env.terrain_weights: .*{message}"):
+            dataclasses.replace(env, terrain_weights=bad)

@@ -40,6 +40,11 @@ class EnvConfig:
     """Reference robots the morphologies are sampled around (MorAL: a1 only)."""
     terrain_kinds: list[str] = field(default_factory=lambda: list(TERRAIN_KINDS))
     """Terrain families drawn (the paper's lottery, flat 10 % / others 30 %, renormalised over these)."""
+    terrain_weights: dict[str, float] = field(default_factory=dict)
+    """Relative weights of the terrain families in the lottery, replacing the paper's (flat 0.1, slope /
+    stairs / hilly 0.3): empty keeps the paper's; otherwise one non-negative weight per kind of
+    ``terrain_kinds``, renormalised over them (ours: a larger flat share keeps a terrain controller
+    tracking on flat ground)."""
     episode_length_s: float = 20.0
     """Episode time limit, s; reaching it is a time-out (bootstrapped), not a failure."""
     rebuild_period_s: float = 20.0
@@ -81,6 +86,7 @@ class EnvConfig:
         bad = [k for k in self.terrain_kinds if k not in TERRAIN_KINDS]
         if not self.terrain_kinds or bad or len(set(self.terrain_kinds)) != len(self.terrain_kinds):
             raise ValueError(f"env.terrain_kinds: distinct kinds from {TERRAIN_KINDS}, got {self.terrain_kinds!r}")
+        self._check_terrain_weights()
         if not (math.isfinite(self.episode_length_s) and self.episode_length_s >= self.simulation.control_period):
             raise ValueError(f"env.episode_length_s: must be >= one control period, got {self.episode_length_s!r}")
         if not self.rebuild_period_s >= 0:
@@ -99,6 +105,23 @@ class EnvConfig:
             raise ValueError(f"env.posture_min_height: must be in (0, 1), got {self.posture_min_height!r}")
         if not (isinstance(self.robots_per_plant, int) and self.robots_per_plant >= 1):
             raise ValueError(f"env.robots_per_plant: must be an integer >= 1, got {self.robots_per_plant!r}")
+
+    def _check_terrain_weights(self) -> None:
+        w = self.terrain_weights
+        if not isinstance(w, dict):
+            # A ValueError as every config error here: the CLI reports those as bad input (exit 2).
+            raise ValueError(f"env.terrain_weights: expected a mapping from terrain kind to weight, got {w!r}")  # noqa: TRY004
+        if not w:
+            return
+        if set(w) != set(self.terrain_kinds):
+            raise ValueError(f"env.terrain_weights: one weight per kind of env.terrain_kinds "
+                             f"{sorted(self.terrain_kinds)}, got {sorted(w)}")
+        bad = {k: v for k, v in w.items()
+               if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v >= 0)}
+        if bad:
+            raise ValueError(f"env.terrain_weights: weights must be finite and >= 0, got {bad}")
+        if not sum(w.values()) > 0:
+            raise ValueError(f"env.terrain_weights: at least one weight must be > 0, got {w}")
 
 
 @dataclass(kw_only=True)

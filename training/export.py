@@ -172,6 +172,7 @@ def summarize(stages: list[Stage], status: str | None = None, started_from: dict
             "last_iteration": s.iteration, "samples": samples, "wall_seconds": seconds,
             "samples_per_s": samples / seconds if seconds > 0 else None,
             "settings": {"variant": env["variant"], "robots": env.get("robots"), "terrain_kinds": env.get("terrain_kinds"),
+                         "terrain_weights": env.get("terrain_weights") or None,  # None: the paper's lottery
                          "num_envs": runner["num_envs"], "steps_per_env": runner["steps_per_env"],
                          "workers": runner["workers"], "backend": runner.get("backend"),
                          "action_std": runner.get("action_std"), "learn_action_std": runner.get("learn_action_std"),

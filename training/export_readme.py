@@ -116,6 +116,33 @@ def write_readme(destination) -> Path:
     return path
 
 
+def set_status(destination, status: str | None) -> dict:
+    """Replace the exporter's verdict of the controller shipped in `destination` (``ppal export --set-status``):
+    in training.json, in policy.pt's training record and at the top of the README. The weights and the
+    evaluation reports stay: a new verdict on the same weights, after more evidence, without the hour of
+    an export with ``--evaluate``. Returns the updated training summary."""
+    import torch
+
+    from systems.checkpoint import load_checkpoint
+
+    destination = Path(destination)
+    for name in ("policy.pt", "training.json"):
+        if not (destination / name).is_file():
+            raise ValueError(f"destination: {destination} holds no {name} (ship one with ppal export first)")
+    summary = json.loads((destination / "training.json").read_text())
+    payload = torch.load(destination / "policy.pt", map_location="cpu", weights_only=True)
+    record = payload.get("extra", {}).get("training")
+    if record != summary:
+        raise ValueError(f"destination: {destination}/policy.pt's training record differs from training.json; "
+                         "export it again rather than edit one of them")
+    summary["status"] = record["status"] = status or None
+    _atomic(destination / "policy.pt", lambda p: torch.save(payload, p))
+    _atomic(destination / "training.json", lambda p: Path(p).write_text(json.dumps(summary, indent=2) + "\n"))
+    write_readme(destination)
+    load_checkpoint(destination / "policy.pt")
+    return summary
+
+
 def _start_clause(summary: dict, hours) -> str:
     """", from <exported controller>, itself ...": the lineage before the first stage, when it began from an
     export (training/export.py exported_start), with the totals of the whole lineage."""

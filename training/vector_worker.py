@@ -58,7 +58,7 @@ class VectorRolloutWorker:
         self.env = VectorEnv(self.config.env, self.config.rewards, self.networks, self.config.env.variant,
                              spec.num_envs, robots_per_plant=self.config.env.robots_per_plant,
                              noise_correlation=runner.action_noise_correlation)
-        self._kinds, self._kind_p = terrain_lottery(self.config.env.terrain_kinds)
+        self._kinds, self._kind_p = terrain_lottery(self.config.env.terrain_kinds, self.config.env.terrain_weights)
         self._episodes = [self._new_episode() for _ in range(spec.num_envs)]
 
     @staticmethod

@@ -159,10 +159,12 @@ def count_terrain_time(seconds: dict, falls: dict, kinds, terminated, dt: float)
             falls[kind] = falls.get(kind, 0) + 1
 
 
-def terrain_lottery(kinds) -> tuple[list, np.ndarray]:
-    """The paper's terrain family probabilities renormalised over `kinds`."""
+def terrain_lottery(kinds, weights: dict | None = None) -> tuple[list, np.ndarray]:
+    """The terrain family probabilities over `kinds`: `weights` (env.terrain_weights) or, when empty, the
+    paper's, renormalised over `kinds`."""
     kinds = list(kinds)
-    p = np.array([KIND_PROBABILITIES[k] for k in kinds])
+    weights = weights or KIND_PROBABILITIES
+    p = np.array([float(weights[k]) for k in kinds])
     return kinds, p / p.sum()
 
 
@@ -188,7 +190,7 @@ class RolloutWorker:
         self.slots = [EnvSlot(self.config.env, self.config.rewards, self.networks, self.variant,
                               runner.action_noise_correlation)
                       for _ in range(spec.num_envs)]
-        self._kinds, self._kind_p = terrain_lottery(self.config.env.terrain_kinds)
+        self._kinds, self._kind_p = terrain_lottery(self.config.env.terrain_kinds, self.config.env.terrain_weights)
         self._next_obs: list = [None] * spec.num_envs
         self._episodes = [self._new_episode() for _ in range(spec.num_envs)]
 

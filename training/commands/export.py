@@ -35,6 +35,10 @@ def register(subparsers) -> None:
                    help="instead of exporting: run the evaluations again on the controller already shipped in DIR "
                         "(e.g. checkpoints/moral_plus after the evaluation code changed) and rewrite its README; "
                         "its weights and training record stay as they are")
+    p.add_argument("--set-status", type=Path, default=None, metavar="DIR",
+                   help="instead of exporting: replace the --status of the controller already shipped in DIR "
+                        "(training.json, policy.pt's training record, the README's top); its weights and "
+                        "evaluation reports stay as they are")
     p.add_argument("--only", type=comma_names, default=None, metavar="NAMES",
                    help="with --evaluate or --reevaluate: just these evaluations (comma-separated names of "
                         "STANDARD_EVALUATIONS and TERRAIN_EVALUATIONS, e.g. stairs,tracking_rough); the other "
@@ -67,6 +71,8 @@ def run(args) -> int:
     from diagrams.default_controller import CHECKPOINTS_DIR
     from training.export import export_run
 
+    if args.set_status is not None:
+        return _set_status(args)
     if args.reevaluate is not None:
         return _reevaluate(args)
     if args.run_dir is None:
@@ -112,4 +118,20 @@ def _reevaluate(args) -> int:
     result = {"destination": str(destination), "evaluation": evaluation}
     emit(result, args.json, f"evaluation reports in {destination / 'evaluation'} ({', '.join(evaluation)}); "
                             f"tables in {destination / 'README.md'}")
+    return 0
+
+
+def _set_status(args) -> int:
+    from training.export_readme import set_status
+
+    others = [flag for flag, value in [("run_dir", args.run_dir), ("--iteration", args.iteration), ("--to", args.to),
+                                       ("--reevaluate", args.reevaluate), ("--evaluate", args.evaluate or None),
+                                       ("--only", args.only), ("--terrain", args.terrain or None)]
+              if value is not None]
+    if others or args.status is None:
+        raise ValueError("--set-status: needs --status TEXT ('' clears it) and nothing else: it edits a shipped "
+                         f"controller's verdict in place (got {', '.join(others) or 'no --status'})")
+    summary = set_status(args.set_status, args.status)
+    emit({"destination": str(args.set_status), "status": summary["status"]}, args.json,
+         f"status of {args.set_status} set; weights and evaluation reports unchanged")
     return 0
