@@ -295,6 +295,8 @@ def test_smoke_training_checkpoints_and_resumes(tmp_path, capsys):
     assert all(f"reward/{t}" in metrics[-1] for t in REWARD_TERMS)
     assert all(np.isfinite(m["reward/alive_return"]) for m in metrics)
     assert {"tracking/planar_speed_ratio/a1", "tracking/planar_speed_ratio/anymal_c"} <= set(metrics[-1])
+    # ... and per terrain kind, the smoke config drawing two.
+    assert {"tracking/planar_speed_ratio/flat", "tracking/planar_speed_ratio/stairs"} & set(metrics[-1])
     assert sorted(p.name for p in (run_dir / "checkpoints").glob("model_*.pt")) == [
         "model_000002.pt", "model_000003.pt", "model_000004.pt"]  # keep_checkpoints: 3
     assert any((run_dir / "tensorboard").iterdir())
@@ -447,6 +449,19 @@ def test_speed_ratios_measure_achieved_fraction_of_the_command():
     assert ratios["tracking/planar_speed_ratio/walker"] == pytest.approx(0.5)
     assert ratios["tracking/planar_speed_ratio/stander"] == 0.0
     assert ratios["tracking/planar_speed_ratio"] == pytest.approx(0.5 * 2 / 5)  # 2 of the 5 judged steps walk
+
+
+def test_terrain_groups_split_the_steps_by_terrain_kind():
+    from training.metrics import terrain_groups
+
+    snapshot = {"terrains": {"a1": {"flat": [(10, None), (11, None)], "stairs": [(20, None)]},
+                             "anymal_c": {"flat": [(30, None)], "stairs": [(40, None), (41, None)]}}}
+    ids = torch.tensor([[10, 20], [30, 41], [11, 40]])
+    groups = terrain_groups(ids, snapshot)
+    assert set(groups) == {"flat", "stairs"}
+    assert groups["flat"].tolist() == [[True, False], [True, False], [True, False]]
+    assert groups["stairs"].tolist() == [[False, True], [False, True], [False, True]]
+    assert terrain_groups(ids, {"terrains": {"a1": {"flat": [(10, None)]}}}) == {}  # one kind: no split
 
 
 def test_worker_applies_the_penalty_scale_of_the_request():

@@ -2,6 +2,8 @@
 
 - ``tracking/planar_speed_ratio``, ``tracking/yaw_rate_ratio`` (:func:`speed_ratios`): how much of
   the commanded motion is achieved; the number that says a policy walks.
+  Also per reference robot (``.../<robot>``, :func:`robot_groups`) and, on two terrain kinds or more,
+  per kind (``.../<kind>``, :func:`terrain_groups`).
 - ``estimator/velocity_rmse_{x,y,z}`` (:func:`estimator_errors`): how far the v* the actor read was
   from the true base velocity; the actor's only velocity feedback.
 - ``reward/alive_return`` (:func:`alive_return`): what staying alive is worth at the current
@@ -65,6 +67,20 @@ def robot_groups(robot_ids: torch.Tensor, snapshot: dict) -> dict[str, torch.Ten
     curriculum snapshot: the groups of the per-robot speed ratios (which of them has started to walk)."""
     return {robot: torch.isin(robot_ids, torch.tensor([i for i, _ in configs]))
             for robot, configs in snapshot["robots"].items()}
+
+
+def terrain_groups(terrain_ids: torch.Tensor, snapshot: dict) -> dict[str, torch.Tensor]:
+    """Terrain kind -> mask of the steps whose terrain configuration (id) is of that kind, from a
+    curriculum snapshot, when it draws two kinds or more (none for one: the batch's own ratio): the groups
+    of the per-kind speed ratios, which say whether a controller is slow everywhere or only off flat
+    ground. Terrain ids are unique over robots and kinds (training/curriculum/terrains.py)."""
+    kinds: dict[str, list[int]] = {}
+    for per_kind in snapshot["terrains"].values():
+        for kind, configs in per_kind.items():
+            kinds.setdefault(kind, []).extend(int(i) for i, _ in configs)
+    if len(kinds) < 2:
+        return {}
+    return {kind: torch.isin(terrain_ids, torch.tensor(ids)) for kind, ids in kinds.items()}
 
 
 def alive_return(reward_per_step: float, gamma: float) -> float:

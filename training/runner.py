@@ -54,7 +54,7 @@ from training.controller_policy import ControllerPolicy
 from training.curriculum import TrackingScores, skip_slow_commands
 from training.env import TERMINATION_CAUSES
 from training.mean_probe import probe_policy_mean
-from training.metrics import alive_return, estimator_errors, robot_groups, speed_ratios
+from training.metrics import alive_return, estimator_errors, robot_groups, speed_ratios, terrain_groups
 from training.pool import make_pool
 from training.ppo import PPO
 from training.warm_start import initialise_from_checkpoint
@@ -211,7 +211,8 @@ class Runner:
         out["reward/alive_return"] = alive_return(float(alive.double().mean()) if alive.numel() else 0.0,
                                                   self.config.ppo.gamma)
         actor, critic, variant = cat("actor").double(), cat("critic").double(), self.config.env.variant
-        out.update(speed_ratios(actor, critic, variant, robot_groups(cat("robot_ids"), snapshot)))
+        groups = {**robot_groups(cat("robot_ids"), snapshot), **terrain_groups(cat("terrain_ids"), snapshot)}
+        out.update(speed_ratios(actor, critic, variant, groups))
         out.update(estimator_errors(actor, critic, variant))
         episodes = [e for r in results for e in r.episodes]
         out["episode/count"] = len(episodes)
