@@ -43,8 +43,8 @@ class EnvConfig:
     terrain_weights: dict[str, float] = field(default_factory=dict)
     """Relative weights of the terrain families in the lottery, replacing the paper's (flat 0.1, slope /
     stairs / hilly 0.3): empty keeps the paper's; otherwise one non-negative weight per kind of
-    ``terrain_kinds``, renormalised over them (ours: a larger flat share keeps a terrain controller
-    tracking on flat ground)."""
+    ``terrain_kinds``, renormalised over them (ours: e.g. a larger flat share for a terrain controller
+    that is also judged on flat ground; docs/training.md, "On terrain", says what 40 % did)."""
     episode_length_s: float = 20.0
     """Episode time limit, s; reaching it is a time-out (bootstrapped), not a failure."""
     rebuild_period_s: float = 20.0
