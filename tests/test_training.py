@@ -599,7 +599,7 @@ def test_a_background_run_stops_after_its_iteration_with_a_checkpoint(tmp_path, 
     result = json.loads(out)
     stopped_at = result["iterations"]
     assert result["interrupted"] is True and 1 <= stopped_at < 200
-    assert f"{signal.Signals(signum).name}: stopping after iteration" in err
+    assert f"{signal.Signals(signum).name}: stopping after the iteration under way" in err
     # The iteration under way was finished, recorded and checkpointed (checkpoint_every would not have).
     assert [m["iteration"] for m in _metrics(run_dir)] == list(range(1, stopped_at + 1))
     assert latest_checkpoint(run_dir) == stopped_at

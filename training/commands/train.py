@@ -104,8 +104,10 @@ def _stop_cleanly_on_signals(runner, log):
         if runner.stop_requested:
             raise KeyboardInterrupt(signal.Signals(signum).name)
         runner.request_stop()
-        log(f"{signal.Signals(signum).name}: stopping after iteration {runner.iteration + 1} with a checkpoint "
-            f"(signal again to stop now)")
+        # The iteration under way may already be counted (the signal can land between its update and its
+        # checkpoint), so name what is done, not a number that may be one ahead of the checkpoint.
+        log(f"{signal.Signals(signum).name}: stopping after the iteration under way with a checkpoint "
+            f"({runner.iteration} done so far; signal again to stop now)")
 
     previous = {s: signal.signal(s, handle) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
