@@ -57,6 +57,7 @@ def test_export_writes_a_loadable_policy_with_its_training_record(two_stage_run,
     assert [s["iterations"] for s in stages] == [1, 3]
     assert [s["samples"] for s in stages] == [16, 48] and summary["total_samples"] == 64
     assert all(s["wall_seconds"] > 0 for s in stages)
+    assert all(s["settings"]["heightmap_noise"] == [0.02, 0.1] for s in stages)  # the paper's scan noise
     assert json.loads((destination / "training.json").read_text()) == extra["training"]
     assert (destination / "training_curve.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     readme = (destination / "README.md").read_text()

@@ -16,7 +16,7 @@ from models.terrain.factory import FlatConfig, make_terrain
 from systems.contacts import summarize_contacts
 from systems.networks import NetworkConfig, make_networks
 from systems.reward_terms import REWARD_TERMS
-from training.config import EnvConfig, config_to_dict, named_config
+from training.config import EnvConfig, config_from_dict, config_to_dict, named_config
 from training.env import EnvSlot, World
 from training.vector_env import VectorEnv
 from training.vector_plant import RobotGroupPlant
@@ -195,3 +195,32 @@ def test_vectorized_needs_the_plant_pd_and_point_contact():
     with pytest.raises(ValueError, match="robots_per_plant"):
         VectorEnv(EnvConfig(), named_config("smoke").rewards, make_networks("moral_plus", 0), "moral_plus", 4,
                   robots_per_plant=0)
+
+
+@pytest.mark.parametrize("noise, vectorized", [([0.0, 0.0], True), ([0.03, 0.03], True), ([0.03, 0.03], False)])
+def test_env_heightmap_noise_sets_the_actors_scan_noise(noise, vectorized):
+    """env.heightmap_noise reaches both workers' sensors: Hn - H (actor scan minus the critic's) stays within
+    the drawn scale and reaches it; [0, 0] gives the actor the exact scan."""
+    from systems.policy import actor_observation_layout
+    from systems.variants import HEIGHTMAP_SIZE
+
+    config = _tiny_config()
+    config = dataclasses.replace(config, env=dataclasses.replace(config.env, variant="ppal", heightmap_noise=noise,
+                                                                       vectorized=vectorized))
+    spec = WorkerSpec(config_to_dict(config), index=0, num_envs=2, seed=3)
+    networks = make_networks("ppal", 0)
+    weights = {k: v.numpy() for k, v in networks.state_dict().items()}
+    curriculum = {"robots": {"a1": [(0, reference_robot("a1"))]}, "terrains": {"a1": {"flat": [(5, FlatConfig())]}}}
+    result = worker_class(spec)(spec).collect(RolloutRequest(0, 30, weights, curriculum))
+    diff = result.actor[..., actor_observation_layout("ppal")["heightmap_noisy"]] - result.critic[..., -HEIGHTMAP_SIZE:]
+    assert np.abs(diff).max() <= noise[1] + 1e-6
+    assert np.abs(diff).max() >= 0.9 * noise[1]
+
+
+def test_env_heightmap_noise_is_checked():
+    for bad in ([0.1, 0.02], [-0.01, 0.02], [0.0, 0.6], [0.02], [0.0, float("nan")]):
+        with pytest.raises(ValueError, match=r"env.heightmap_noise: must be \[lo, hi\] with 0 <= lo <= hi <= 0.5 m"):
+            EnvConfig(heightmap_noise=bad)
+    assert EnvConfig().heightmap_noise == [0.02, 0.1]  # the paper's U(0.02, 0.1)
+    config = dataclasses.replace(_tiny_config(), env=dataclasses.replace(_tiny_config().env, heightmap_noise=[0.0, 0.02]))
+    assert config_from_dict(config_to_dict(config)).env.heightmap_noise == [0.0, 0.02]

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import dataclasses
+import json
 
 import numpy as np
 import pytest
@@ -15,6 +16,7 @@ from systems.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from systems.networks import make_networks
 from training.config import named_config
 from training.env import World
+from training.metrics import network_stats
 from training.runner import Runner
 from training.vector_env import VectorEnv
 from training.warm_start import (
@@ -100,10 +102,17 @@ def test_a_ppal_run_starts_from_a_moral_plus_checkpoint_and_trains(tmp_path):
         torch.testing.assert_close(runner.networks.actor_mean(observation), blind.actor_mean(_blind_part(observation)))
         assert torch.allclose(runner.networks.actor.std, torch.full((12,), 0.2))
         assert any("actor widened" in m for m in messages)
+        start = network_stats(runner.networks, "ppal")
         runner.train()
     trained, _, _ = load_checkpoint(tmp_path / "run" / "checkpoints" / "model_000001.pt", "ppal")
     first = trained.actor.mlp.linear_layers()[0]
     assert first.weight[:, SCAN].abs().sum() > 0  # one PPO update already moved the scan's weights
+    # The metrics say so: the scan's weights start at 0 and the run logs their growth.
+    assert start["policy/scan_weight_rms"] == 0 and start["policy/other_weight_rms"] > 0.01
+    logged = [json.loads(line) for line in (tmp_path / "run" / "metrics.jsonl").read_text().splitlines()]
+    assert logged[-1]["policy/scan_weight_rms"] == pytest.approx(first.weight[:, SCAN].pow(2).mean().sqrt().item())
+    assert 0 < logged[-1]["policy/scan_weight_rms"] < logged[-1]["policy/other_weight_rms"]
+    assert "policy/scan_weight_rms" not in network_stats(blind, "moral_plus")
 
 
 def test_the_widened_controller_rolls_out_exactly_as_the_blind_one_on_stairs():

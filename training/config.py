@@ -72,6 +72,12 @@ class EnvConfig:
     degrees: the fall rule of the evaluations and ``ppal simulate`` (diagrams/monitor.py). False is the
     paper's rule, which ends episodes on non-foot ground contact and self-collision only, so a gait that
     dips below half height and recovers is never a fall in training (MorAL's bound, docs/training.md)."""
+    heightmap_noise: list[float] = field(default_factory=lambda: [0.02, 0.1])
+    """Range [lo, hi] of the scan noise scale s, m, drawn per episode: the heightmap sensor adds U(-s, s)
+    to every point of the actor's scan Hn (ppal; the critic's H is noise-free), in 0 <= lo <= hi <= 0.5.
+    The paper's U(0.02, 0.1) by default; ours: a narrower range, so that steps of a few cm are not
+    buried under noise as large as they are (docs/training.md, "On terrain"). The evaluations keep
+    their own noise (``ppal evaluate``'s protocols)."""
     posture_min_height: float = 0.5
     """With ``terminate_on_posture``: the base height, as a fraction of the nominal standing height,
     below which an episode ends, in (0, 1). 0.5 is the evaluations' line; a higher one trains a margin
@@ -103,8 +109,16 @@ class EnvConfig:
             raise ValueError(f"env.terminate_on_posture: must be true or false, got {self.terminate_on_posture!r}")
         if not (isinstance(self.posture_min_height, (int, float)) and 0 < self.posture_min_height < 1):
             raise ValueError(f"env.posture_min_height: must be in (0, 1), got {self.posture_min_height!r}")
+        self._check_heightmap_noise()
         if not (isinstance(self.robots_per_plant, int) and self.robots_per_plant >= 1):
             raise ValueError(f"env.robots_per_plant: must be an integer >= 1, got {self.robots_per_plant!r}")
+
+    def _check_heightmap_noise(self) -> None:
+        noise = self.heightmap_noise
+        ok = (isinstance(noise, (list, tuple)) and len(noise) == 2
+              and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in noise))
+        if not (ok and 0 <= noise[0] <= noise[1] <= 0.5):
+            raise ValueError(f"env.heightmap_noise: must be [lo, hi] with 0 <= lo <= hi <= 0.5 m, got {noise!r}")
 
     def _check_terrain_weights(self) -> None:
         w = self.terrain_weights

@@ -173,6 +173,7 @@ def summarize(stages: list[Stage], status: str | None = None, started_from: dict
             "samples_per_s": samples / seconds if seconds > 0 else None,
             "settings": {"variant": env["variant"], "robots": env.get("robots"), "terrain_kinds": env.get("terrain_kinds"),
                          "terrain_weights": env.get("terrain_weights") or None,  # None: the paper's lottery
+                         "heightmap_noise": env.get("heightmap_noise"),  # None: predates the field (the paper's)
                          "num_envs": runner["num_envs"], "steps_per_env": runner["steps_per_env"],
                          "workers": runner["workers"], "backend": runner.get("backend"),
                          "action_std": runner.get("action_std"), "learn_action_std": runner.get("learn_action_std"),

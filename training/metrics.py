@@ -8,6 +8,8 @@
   from the true base velocity; the actor's only velocity feedback.
 - ``reward/alive_return`` (:func:`alive_return`): what staying alive is worth at the current
   per-step reward, against the one-off termination penalty.
+- ``policy/action_std`` and, for an actor that reads the scan (ppal), ``policy/scan_weight_rms`` /
+  ``policy/other_weight_rms`` (:func:`network_stats`): whether the actor reads its scan at all.
 """
 
 import math
@@ -94,3 +96,22 @@ def alive_return(reward_per_step: float, gamma: float) -> float:
     episodes ending in a fall within 50 iterations.
     """
     return float(reward_per_step) / (1.0 - float(gamma)) if gamma < 1 else math.copysign(math.inf, reward_per_step)
+
+
+def network_stats(networks, variant_name: str) -> dict:
+    """The action noise, and for an actor that reads the noisy scan Hn (ppal) the rms of its first layer's
+    weights on the Hn inputs against those on every other input (both normalised, so the two compare):
+    a warm start by ``runner.init_widen_actor`` begins with the Hn weights at 0, and weights whose gradient
+    is only noise drift about lr x sqrt(minibatch steps) (docs/training.md, "On terrain"): growth well
+    beyond that drift is the actor learning to read its scan."""
+    from systems.policy import actor_observation_layout
+
+    out = {"policy/action_std": float(networks.actor.noise_std().mean())}
+    scan = actor_observation_layout(variant_name).get("heightmap_noisy")
+    if scan is not None:
+        weight = networks.actor.mlp.linear_layers()[0].weight.detach()
+        others = torch.ones(weight.shape[1], dtype=torch.bool)
+        others[scan] = False
+        out["policy/scan_weight_rms"] = float(weight[:, scan].pow(2).mean().sqrt())
+        out["policy/other_weight_rms"] = float(weight[:, others].pow(2).mean().sqrt())
+    return out

@@ -54,7 +54,7 @@ from training.controller_policy import ControllerPolicy
 from training.curriculum import TrackingScores, skip_slow_commands
 from training.env import TERMINATION_CAUSES
 from training.mean_probe import probe_policy_mean
-from training.metrics import alive_return, estimator_errors, robot_groups, speed_ratios, terrain_groups
+from training.metrics import alive_return, estimator_errors, network_stats, robot_groups, speed_ratios, terrain_groups
 from training.pool import make_pool
 from training.ppo import PPO
 from training.warm_start import initialise_from_checkpoint
@@ -149,7 +149,7 @@ class Runner:
         stats = self.ppo.update(critic_only=critic_only)
         stats["policy/critic_only"] = float(critic_only)
         t2 = time.perf_counter()
-        stats["policy/action_std"] = float(self.networks.actor.noise_std().mean())
+        stats.update(network_stats(self.networks, self.config.env.variant))
         stats["curriculum/penalty_scale"] = penalty_scale
 
         stats.update(self._curricula(results))
