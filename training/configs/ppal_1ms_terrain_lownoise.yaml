@@ -5,8 +5,8 @@
 # Why: the 5 ms PPAL (ppal_terrain, 522 iterations at the paper's noise) never read its scan: its scan weights
 # moved as Adam moves weights under a gradient of pure noise, and a zeroed scan did as well on the stair grid
 # (docs/training.md, "On terrain"). The steps it fails on are 4 cm and up, as large as the paper's noise, so
-# here the scan shows them to a few mm first; a later stage widens the noise back to the paper's, and the
-# evaluations keep the paper's noise. Everything else is r20's: std 0.1, 80 % of the ranges, 10 % turns in
+# here the scan shows them to a few mm first (a later stage would widen the noise back to the paper's); the
+# evaluations keep the paper's noise. Outcome at 133: the scan is still not read (its README). Everything else is r20's: std 0.1, 80 % of the ranges, 10 % turns in
 # place, 256 envs x 64 steps, worlds redrawn every 20 s, terrain SR held at 0.3 or above, skip_slow_commands.
 name: ppal_1ms_terrain_lownoise
 env:
