@@ -18,6 +18,7 @@ from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 from diagrams.simulation import SimulationConfig
 from models.reference_robots import REFERENCE_ROBOTS, TRAINING_ROBOTS
 from models.terrain.factory import TERRAIN_KINDS
+from systems.heightmap_sensor import HeightmapSensorConfig
 from systems.policy import check_noise_correlation
 from systems.reward_terms import RewardWeights
 from systems.variants import VARIANTS
@@ -112,6 +113,10 @@ class EnvConfig:
         self._check_heightmap_noise()
         if not (isinstance(self.robots_per_plant, int) and self.robots_per_plant >= 1):
             raise ValueError(f"env.robots_per_plant: must be an integer >= 1, got {self.robots_per_plant!r}")
+
+    def heightmap_sensor(self) -> HeightmapSensorConfig:
+        """The training sensor's settings: the paper's timing and latency, this config's scan noise."""
+        return HeightmapSensorConfig(noise_scale_range=list(self.heightmap_noise))
 
     def _check_heightmap_noise(self) -> None:
         noise = self.heightmap_noise

@@ -29,7 +29,6 @@ from diagrams.monitor import FALL_HEIGHT_FRACTION, MAX_TILT_DEG
 from diagrams.training_loop import make_training_loop
 from models.kinematics import nominal_standing_height
 from systems.contacts import ContactSummary, summarize_contacts
-from systems.heightmap_sensor import HeightmapSensorConfig
 from systems.proprioception import quaternion_to_rotation
 from systems.reward_terms import REWARD_TERMS
 
@@ -113,8 +112,7 @@ class EnvSlot:
         self.world = world
         self.loop = make_training_loop(world.morphology, self.networks, self.variant, world.terrain,
                                        self.config.simulation, self.config.commands,
-                                       sensor_config=HeightmapSensorConfig(noise_scale_range=list(self.config.heightmap_noise)),
-                                       reward_weights=self.reward_weights,
+                                       sensor_config=self.config.heightmap_sensor(), reward_weights=self.reward_weights,
                                        seed=seed, joint_controller=self.config.joint_controller,
                                        noise_correlation=self.noise_correlation)
         self.simulator = Simulator(self.loop.diagram)

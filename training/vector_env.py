@@ -123,7 +123,7 @@ class VectorEnv:
         self.dt, self.substeps = sim.control_period, round(sim.control_period / sim.time_step)
         self.max_episode_steps = round(env_config.episode_length_s / self.dt)
         self.rebuild_period_s = max(env_config.rebuild_period_s, env_config.episode_length_s)
-        self.sensor = HeightmapSensorConfig() if sensor_config is None else sensor_config
+        self.sensor = env_config.heightmap_sensor() if sensor_config is None else sensor_config  # env.heightmap_noise
         self.worlds, self.seconds_since_build = [], math.inf
         self.builds = self.failures = 0
         self.set_weights(networks)

@@ -21,7 +21,6 @@ import time
 import numpy as np
 import torch
 
-from systems.heightmap_sensor import HeightmapSensorConfig
 from systems.networks import NetworkConfig, make_networks
 from systems.reward_terms import REWARD_TERMS, total_reward
 from training.config import config_from_dict
@@ -58,8 +57,7 @@ class VectorRolloutWorker:
             action_std=runner.action_std, learn_action_std=runner.learn_action_std))
         self.env = VectorEnv(self.config.env, self.config.rewards, self.networks, self.config.env.variant,
                              spec.num_envs, robots_per_plant=self.config.env.robots_per_plant,
-                             noise_correlation=runner.action_noise_correlation,
-                             sensor_config=HeightmapSensorConfig(noise_scale_range=list(self.config.env.heightmap_noise)))
+                             noise_correlation=runner.action_noise_correlation)
         self._kinds, self._kind_p = terrain_lottery(self.config.env.terrain_kinds, self.config.env.terrain_weights)
         self._episodes = [self._new_episode() for _ in range(spec.num_envs)]
 
