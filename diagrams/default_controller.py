@@ -19,6 +19,16 @@ TERRAIN_SUFFIX = "_terrain"
 ``checkpoints/<variant>_terrain/``; the flat ``checkpoints/<variant>/`` stays the default, because it
 tracks the demo's commands best on the flat ground the demo walks on (docs/training.md)."""
 
+POSE_SUFFIX = "_pose"
+"""A variant's controller trained with the stand pose randomised (``robot_curriculum.sampling.nominal_hfe``
+/ ``nominal_kfe``, for robots that stand unlike the training references, such as the unseen Laikago)
+ships beside its flat one, in ``checkpoints/<variant>_pose/``; it is not the default, because it does a
+little worse than the flat one on the training references (docs/training.md)."""
+
+SHIPPED_SUFFIXES = ("", TERRAIN_SUFFIX, POSE_SUFFIX)
+"""The directories a variant's shipped controllers may have, ``checkpoints/<variant><suffix>/``, in the
+order `ppal compare` lists them."""
+
 
 def shipped_checkpoint(variant_name: str) -> Path:
     return CHECKPOINTS_DIR / variant_name / "policy.pt"

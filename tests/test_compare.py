@@ -89,18 +89,18 @@ def test_the_committed_comparison_page_matches_the_committed_reports(monkeypatch
 
 @pytest.mark.skipif(len(SHIPPED) < 2, reason="needs the shipped moral_blind and moral_plus reports")
 def test_a_variants_terrain_controller_is_listed_after_its_flat_one_under_its_own_label(tmp_path, monkeypatch):
-    """checkpoints/<variant>_terrain/ ships beside checkpoints/<variant>/: the default page lists both, flat
-    first, and tells them apart; a directory of another prefix is not picked up."""
+    """checkpoints/<variant>_terrain/ and <variant>_pose/ ship beside checkpoints/<variant>/: the default page
+    lists them, flat first, and tells them apart; a directory of another suffix is not picked up."""
     from diagrams import default_controller
     from training.commands.compare import default_controllers
 
-    for name, source in (("moral_plus", SHIPPED[1]), ("moral_plus_terrain", SHIPPED[1]),
+    for name, source in (("moral_plus", SHIPPED[1]), ("moral_plus_pose", SHIPPED[1]), ("moral_plus_terrain", SHIPPED[1]),
                          ("moral_blind_terrain", SHIPPED[0]), ("moral_plus_other", SHIPPED[1])):
         shutil.copytree(source / "evaluation", tmp_path / name / "evaluation")
     monkeypatch.setattr(default_controller, "CHECKPOINTS_DIR", tmp_path)
     found = default_controllers()
-    assert [d.name for d in found] == ["moral_blind_terrain", "moral_plus", "moral_plus_terrain"]
+    assert [d.name for d in found] == ["moral_blind_terrain", "moral_plus", "moral_plus_terrain", "moral_plus_pose"]
     page = comparison_markdown([load_shipped(d) for d in found])
-    assert "| MorAL+ | flat |" in page and "| MorAL+ terrain | flat |" in page
+    assert "| MorAL+ | flat |" in page and "| MorAL+ terrain | flat |" in page and "| MorAL+ pose | flat |" in page
     assert "| MorAL_blind terrain | flat |" in page
     assert load_shipped(tmp_path / "moral_plus_other").label == "MorAL+ other"

@@ -16,9 +16,10 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("compare", help="the shipped controllers' evaluations side by side (paper layout)",
                               description=__doc__.splitlines()[0])
     p.add_argument("controllers", type=Path, nargs="*",
-                   help="exported controller directories (default: every checkpoints/<variant>/ and "
-                        "checkpoints/<variant>_terrain/ with evaluation reports, in the order moral, "
-                        "moral_blind, moral_plus, ppal, each flat one before its terrain one)")
+                   help="exported controller directories (default: every checkpoints/<variant>/, "
+                        "checkpoints/<variant>_terrain/ and checkpoints/<variant>_pose/ with evaluation "
+                        "reports, in the order moral, moral_blind, moral_plus, ppal, each flat one before "
+                        "its terrain and stand-pose ones)")
     p.add_argument("--out", type=Path, default=None, help="write the Markdown page here (default: print it)")
     add_json_flag(p)
     p.set_defaults(func=run)
@@ -26,11 +27,11 @@ def register(subparsers) -> None:
 
 def default_controllers() -> list[Path]:
     """The repository's shipped controllers that have evaluation reports, in the variants' order, each
-    variant's flat directory before its terrain one (diagrams/default_controller.TERRAIN_SUFFIX)."""
-    from diagrams.default_controller import CHECKPOINTS_DIR, TERRAIN_SUFFIX
+    variant's flat directory before its terrain and stand-pose ones (diagrams/default_controller.SHIPPED_SUFFIXES)."""
+    from diagrams.default_controller import CHECKPOINTS_DIR, SHIPPED_SUFFIXES
     from systems.variants import VARIANTS
 
-    names = [name for v in VARIANTS for name in (v, v + TERRAIN_SUFFIX)]
+    names = [v + suffix for v in VARIANTS for suffix in SHIPPED_SUFFIXES]
     found = [CHECKPOINTS_DIR / n for n in names if (CHECKPOINTS_DIR / n / "evaluation").is_dir()]
     # Relative to the working directory where it lies below it, so a committed page names no machine's paths.
     return [d.relative_to(Path.cwd()) if d.is_relative_to(Path.cwd()) else d for d in found]

@@ -6,6 +6,8 @@
 # range's end; Aliengo's, 1.2, never). Fresh robot curricula (no init_curricula), so every slot but the
 # references' is drawn from the wider range at once. As for the first stage, the range was chosen knowing
 # Laikago's pose: a Laikago result is zero-shot in the data, not in the choice of the range.
+# Outcome: its iteration 180 ships as checkpoints/moral_plus_pose/ (Laikago SR* 0.34 at 80 % of the ranges, the
+# default MorAL+ 0.00); the stage README has the probes.
 name: moral_plus_1ms_pose_wide
 env:
   variant: moral_plus
