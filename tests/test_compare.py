@@ -88,7 +88,7 @@ def test_the_committed_comparison_page_matches_the_committed_reports(monkeypatch
 
 
 @pytest.mark.skipif(len(SHIPPED) < 2, reason="needs the shipped moral_blind and moral_plus reports")
-def test_a_variants_terrain_controller_is_listed_after_its_flat_one_under_its_own_label(tmp_path, monkeypatch):
+def test_a_variants_terrain_and_pose_controllers_are_listed_after_its_flat_one_under_their_own_labels(tmp_path, monkeypatch):
     """checkpoints/<variant>_terrain/ and <variant>_pose/ ship beside checkpoints/<variant>/: the default page
     lists them, flat first, and tells them apart; a directory of another suffix is not picked up."""
     from diagrams import default_controller
