@@ -79,7 +79,8 @@ def make_closed_loop(morphology, networks, variant_name: str, terrain=None, conf
     builder.AddNamedSystem("simulation", sim.diagram)
     proprio = builder.AddNamedSystem("proprioception", RobotStateToProprioception())
     if command_schedule is None:
-        commands = builder.AddNamedSystem("velocity_command_source", VelocityCommandSource(command_ranges, seed))
+        source = VelocityCommandSource(command_ranges, seed, tick=config.control_period)
+        commands = builder.AddNamedSystem("velocity_command_source", source)
     else:
         if command_ranges is not None:
             raise ValueError("command_schedule: give either command_ranges or a command schedule, not both")

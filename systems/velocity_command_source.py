@@ -39,6 +39,12 @@ class CommandRanges:
     [0, 1 - zero_fraction]; ours, 0 (the paper's uniform commands) by default."""
     resample_period: float = 4.0
     """Seconds between commands (> 0)."""
+    first_change_random: bool = False
+    """Ours, for training: each episode's first command change comes at a seeded uniform draw over the
+    control ticks in (0, resample_period] (:func:`first_change_time`), the later ones every resample_period
+    after it, so environments that start together do not change their commands together and a batch is
+    not locked to the phase of the changes (legged_gym starts its environments at random episode lengths
+    for the same reason). False (the paper's, and every evaluation's): the first change at resample_period."""
 
     def __post_init__(self):
         for name in ("v_x_max", "v_y_max", "omega_z_max", "resample_period"):
@@ -56,6 +62,18 @@ class CommandRanges:
     @property
     def limits(self) -> np.ndarray:
         return self.range_fraction * np.array([self.v_x_max, self.v_y_max, self.omega_z_max])
+
+
+def first_change_time(ranges: CommandRanges, seed: int, tick: float) -> float:
+    """Time of the first command change of the episode seeded by `seed`, s from its start: resample_period,
+    or with ``first_change_random`` j * tick for j uniform in 1..round(resample_period / tick) (the changes
+    stay on the control ticks), drawn from ``numpy.random.default_rng([seed, 2])``."""
+    if not ranges.first_change_random:
+        return float(ranges.resample_period)
+    if not (np.isfinite(tick) and tick > 0):
+        raise ValueError(f"tick: the control period must be a finite number > 0, got {tick!r}")
+    ticks = max(1, round(ranges.resample_period / tick))
+    return float(np.random.default_rng([int(seed), 2]).integers(1, ticks + 1) * tick)
 
 
 def draw_command(ranges: CommandRanges, seed: int, k: int) -> np.ndarray:
@@ -79,17 +97,26 @@ class VelocityCommandSource(LeafSystem):
         output_ports:
         - velocity_command
 
-    State: the command (3), the draw counter and the seed (2).
+    State: the command (3), the draw counter and the seed (2), the time of the next change (1).
+    With ``ranges.first_change_random`` the changes are checked at every control tick (`tick`, s), as
+    the first one's time depends on the episode's seed; otherwise a periodic event every resample_period.
     """
 
-    def __init__(self, ranges: CommandRanges | None = None, seed: int = 0):
+    def __init__(self, ranges: CommandRanges | None = None, seed: int = 0, tick: float | None = None):
         super().__init__()
         self._ranges = CommandRanges() if ranges is None else ranges
+        if self._ranges.first_change_random and not (tick is not None and np.isfinite(tick) and tick > 0):
+            raise ValueError(f"tick: first_change_random needs the control period, a finite number > 0, got {tick!r}")
+        self._tick = tick
         self._command = self.DeclareDiscreteState(3)
         self._stream = self.DeclareDiscreteState(np.array([float(seed), 0.0]))  # seed, next draw index
-        self.DeclareInitializationDiscreteUpdateEvent(self.DoDrawCommand)
-        self.DeclarePeriodicDiscreteUpdateEvent(self._ranges.resample_period, self._ranges.resample_period,
-                                                self.DoDrawCommand)
+        self._next_change = self.DeclareDiscreteState(1)
+        self.DeclareInitializationDiscreteUpdateEvent(self.DoStartStream)
+        if self._ranges.first_change_random:
+            self.DeclarePeriodicDiscreteUpdateEvent(tick, tick, self.DoCheckChange)
+        else:
+            self.DeclarePeriodicDiscreteUpdateEvent(self._ranges.resample_period, self._ranges.resample_period,
+                                                    self.DoDrawCommand)
         self.DeclareStateOutputPort("velocity_command", self._command)
 
     @property
@@ -99,6 +126,20 @@ class VelocityCommandSource(LeafSystem):
     def SetSeed(self, context, seed: int) -> None:
         """Restart the command stream of this episode from `seed`."""
         context.get_mutable_discrete_state(self._stream).SetFromVector([float(seed), 0.0])
+
+    def DoStartStream(self, context, discrete_state):
+        """The episode's first draw, and when the next one comes (from the episode's start at t = 0)."""
+        seed = context.get_discrete_state(self._stream).get_value()[0]
+        self.DoDrawCommand(context, discrete_state)
+        first = first_change_time(self._ranges, int(seed), self._tick if self._tick is not None else 1.0)
+        discrete_state.get_mutable_vector(self._next_change).SetFromVector([context.get_time() + first])
+
+    def DoCheckChange(self, context, discrete_state):
+        next_change = context.get_discrete_state(self._next_change).get_value()[0]
+        if context.get_time() >= next_change - 1e-9:
+            self.DoDrawCommand(context, discrete_state)
+            discrete_state.get_mutable_vector(self._next_change).SetFromVector(
+                [next_change + self._ranges.resample_period])
 
     def DoDrawCommand(self, context, discrete_state):
         seed, k = context.get_discrete_state(self._stream).get_value()

@@ -11,7 +11,7 @@ from models.reference_robots import reference_robot
 from systems.observation_history import ObservationHistory
 from systems.privileged_observation import PrivilegedObservation
 from systems.proprioception import RobotStateToProprioception, robot_state_to_proprioception
-from systems.velocity_command_source import CommandRanges, VelocityCommandSource, draw_command
+from systems.velocity_command_source import CommandRanges, VelocityCommandSource, draw_command, first_change_time
 
 QN = np.asarray(reference_robot("a1").nominal_q)
 
@@ -124,6 +124,34 @@ def test_command_stream_reproducible_and_reseedable():
     source.SetSeed(b, 9)
     Simulator(source, b).Initialize()
     np.testing.assert_allclose(source.get_output_port().Eval(b), draw_command(source.ranges, 9, 0))
+
+
+def test_random_first_change_desynchronises_episodes_and_keeps_the_period():
+    """first_change_random (training only): each seed's first change on its own control tick in (0, 4] s,
+    then every 4 s; the LeafSystem changes exactly when first_change_time says."""
+    ranges = CommandRanges(zero_fraction=0.0, first_change_random=True)
+    firsts = [first_change_time(ranges, seed, 0.01) for seed in range(200)]
+    assert all(0 < t <= 4.0 + 1e-12 and abs(t / 0.01 - round(t / 0.01)) < 1e-9 for t in firsts)
+    assert len(set(firsts)) > 150 and min(firsts) < 0.5 and max(firsts) > 3.5  # spread over the period
+    assert first_change_time(ranges, 7, 0.01) == first_change_time(ranges, 7, 0.01)  # seeded
+    assert first_change_time(CommandRanges(), 7, 0.01) == 4.0  # off: the paper's (and the evaluations') 4 s
+
+    seed = 3
+    first = first_change_time(ranges, seed, 0.01)
+    source = VelocityCommandSource(ranges, seed=seed, tick=0.01)
+    context = source.CreateDefaultContext()
+    simulator = Simulator(source, context)
+    simulator.Initialize()
+    seen = []
+    for t in (first - 0.005, first + 0.005, first + 3.995, first + 4.005):
+        simulator.AdvanceTo(t)
+        seen.append(source.get_output_port().Eval(context).copy())
+    np.testing.assert_allclose(seen[0], draw_command(ranges, seed, 0))
+    np.testing.assert_allclose(seen[1], draw_command(ranges, seed, 1))
+    np.testing.assert_allclose(seen[2], draw_command(ranges, seed, 1))
+    np.testing.assert_allclose(seen[3], draw_command(ranges, seed, 2))
+    with pytest.raises(ValueError, match="tick"):
+        VelocityCommandSource(ranges, seed=1)
 
 
 def _privileged_diagram(include_heightmap):

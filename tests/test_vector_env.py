@@ -24,16 +24,24 @@ from training.vector_worker import VectorRolloutWorker, worker_class
 from training.worker import RolloutRequest, RolloutWorker, WorkerSpec
 
 
-def _env_config(**changes):
+def _env_config(first_change_random=False, **changes):
     env = named_config("smoke").env
     # Commands every 0.1 s and the sensor's 0.2 s scans with latency: every event path runs within a second.
-    commands = dataclasses.replace(env.commands, resample_period=0.1)
+    # With first_change_random every 0.5 s, so that the seeded first change lands on one of 50 ticks.
+    commands = dataclasses.replace(env.commands, resample_period=0.5 if first_change_random else 0.1,
+                                   first_change_random=first_change_random)
     return dataclasses.replace(env, episode_length_s=3.0, commands=commands, **changes)
 
 
-@pytest.mark.parametrize("robot, kind, variant, rho", [("a1", "flat", "moral_plus", 0.0), ("aliengo", "stairs", "ppal", 0.9)])
-def test_vector_env_reproduces_the_training_loop_diagram(robot, kind, variant, rho):
-    env = _env_config()
+@pytest.mark.parametrize("robot, kind, variant, rho, first_change_random",
+                         [("a1", "flat", "moral_plus", 0.0, False), ("aliengo", "stairs", "ppal", 0.9, False),
+                          ("a1", "flat", "moral_plus", 0.0, True)])
+def test_vector_env_reproduces_the_training_loop_diagram(robot, kind, variant, rho, first_change_random):
+    env = _env_config(first_change_random)
+    if first_change_random:  # the episode below (seed 77) changes its first command off the 0.5 s grid
+        from systems.velocity_command_source import first_change_time
+
+        assert first_change_time(env.commands, 77, env.simulation.control_period) % 0.5 > 1e-9
     # foot_clearance and swing_height are off by default; on here, so both sides must agree on the foot
     # heights and swing apexes too.
     weights = dataclasses.replace(named_config("smoke").rewards, foot_clearance=-5.0, swing_height=6.0)

@@ -57,7 +57,7 @@ from systems.reward import swing_apex_at_tick, swing_bookkeeping
 from systems.reward_terms import REWARD_TERMS, RewardInputs, compute_rewards
 from systems.variants import ACTION_SCALE, ACTION_SIZE, HISTORY_LENGTH, PROPRIO_OBS_SIZE
 from systems.variants import variant as lookup_variant
-from systems.velocity_command_source import draw_command
+from systems.velocity_command_source import draw_command, first_change_time
 from training.env import posture_causes
 from training.vector_heightmap import VectorHeightmapSensor
 from training.vector_plant import RobotGroupPlant
@@ -195,10 +195,10 @@ class VectorEnv:
         self._qd_prev[k] = self._q_des_prev[k] = self._q_des_prev2[k] = 0.0
         self._contact_prev[k] = self._swing[k] = self._apex[k] = 0.0
         self._primed[k] = False
-        # VelocityCommandSource: the initialisation draw (index 0), then one every resample_period.
+        # VelocityCommandSource: the initialisation draw (index 0), the first change, then every resample_period.
         self._command_stream[k] = (seed, 0)
         self._draw_command(k)
-        self._next_draw[k] = self.config.commands.resample_period
+        self._next_draw[k] = first_change_time(self.config.commands, seed, self.dt)
         # HeightmapSensor: per-episode noise scale and latency, then the initial capture, published at once.
         self._sensor.reset(k, seed, self._groups[g].robot_states()[i])  # at the spawn, at rest
         self.episode_steps[k] = 0
