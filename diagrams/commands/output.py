@@ -38,5 +38,13 @@ def comma_names(text: str) -> list[str]:
     return [v.strip() for v in text.split(",") if v.strip()]
 
 
+def comma_floats(text: str) -> list[float]:
+    """The numbers of a comma-separated flag value (`--payloads 0,6`), blanks dropped."""
+    try:
+        return [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise ValueError(f"expected comma-separated numbers, got {text!r}") from None
+
+
 def add_json_flag(parser) -> None:
     parser.add_argument("--json", action="store_true", help="print one JSON object on stdout and nothing else")

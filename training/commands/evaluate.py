@@ -12,14 +12,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from diagrams.commands.output import add_json_flag, comma_names, emit
-
-
-def _floats(text: str) -> list[float]:
-    try:
-        return [float(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise ValueError(f"expected comma-separated numbers, got {text!r}") from None
+from diagrams.commands.output import add_json_flag, comma_floats, comma_names, emit
 
 
 def register(subparsers) -> None:
@@ -65,10 +58,10 @@ def _overrides(args) -> dict:
         out.update(_read_config(args.config))
     flags = {"segments": args.segments, "segment_seconds": args.seconds, "range_fraction": args.range_fraction,
              "seed": args.seed, "time_step": args.time_step}
-    lists = {"parameters": (args.sweep, comma_names), "added_mass_fractions": (args.mass_fractions, _floats),
-             "push_speeds": (args.push_speeds, _floats), "frictions": (args.frictions, _floats),
-             "max_heights": (args.stair_heights, _floats), "step_sizes": (args.stair_steps, _floats),
-             "terrains": (args.terrains, comma_names), "payloads": (args.payloads, _floats)}
+    lists = {"parameters": (args.sweep, comma_names), "added_mass_fractions": (args.mass_fractions, comma_floats),
+             "push_speeds": (args.push_speeds, comma_floats), "frictions": (args.frictions, comma_floats),
+             "max_heights": (args.stair_heights, comma_floats), "step_sizes": (args.stair_steps, comma_floats),
+             "terrains": (args.terrains, comma_names), "payloads": (args.payloads, comma_floats)}
     protocol_fields = {"sweep": {"parameters", "added_mass_fractions", "push_speeds", "frictions"},
                        "stairs": {"max_heights", "step_sizes"}, "tracking": {"terrains", "payloads"}}
     out.update({k: v for k, v in flags.items() if v is not None})

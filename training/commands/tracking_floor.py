@@ -7,12 +7,12 @@ report's all-samples RMSE that the command jumps force on any robot (training/ev
 
 from __future__ import annotations
 
-from diagrams.commands.output import add_json_flag, emit
+from diagrams.commands.output import add_json_flag, comma_floats, emit
 
 
 def _positive_floats(flag: str, text: str) -> list[float]:
     try:
-        values = [float(v) for v in text.split(",") if v.strip()]
+        values = comma_floats(text)
     except ValueError:
         raise ValueError(f"{flag}: expected comma-separated numbers > 0, got {text!r}") from None
     if not values or not all(v > 0 and v < float("inf") for v in values):
