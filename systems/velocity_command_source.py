@@ -64,14 +64,18 @@ class CommandRanges:
         return self.range_fraction * np.array([self.v_x_max, self.v_y_max, self.omega_z_max])
 
 
+def _check_tick(tick) -> None:
+    if tick is None or not (np.isfinite(tick) and tick > 0):
+        raise ValueError(f"tick: first_change_random needs the control period, a finite number > 0, got {tick!r}")
+
+
 def first_change_time(ranges: CommandRanges, seed: int, tick: float) -> float:
     """Time of the first command change of the episode seeded by `seed`, s from its start: resample_period,
     or with ``first_change_random`` j * tick for j uniform in 1..round(resample_period / tick) (the changes
     stay on the control ticks), drawn from ``numpy.random.default_rng([seed, 2])``."""
     if not ranges.first_change_random:
         return float(ranges.resample_period)
-    if not (np.isfinite(tick) and tick > 0):
-        raise ValueError(f"tick: the control period must be a finite number > 0, got {tick!r}")
+    _check_tick(tick)
     ticks = max(1, round(ranges.resample_period / tick))
     return float(np.random.default_rng([int(seed), 2]).integers(1, ticks + 1) * tick)
 
@@ -105,8 +109,8 @@ class VelocityCommandSource(LeafSystem):
     def __init__(self, ranges: CommandRanges | None = None, seed: int = 0, tick: float | None = None):
         super().__init__()
         self._ranges = CommandRanges() if ranges is None else ranges
-        if self._ranges.first_change_random and not (tick is not None and np.isfinite(tick) and tick > 0):
-            raise ValueError(f"tick: first_change_random needs the control period, a finite number > 0, got {tick!r}")
+        if self._ranges.first_change_random:
+            _check_tick(tick)
         self._tick = tick
         self._command = self.DeclareDiscreteState(3)
         self._stream = self.DeclareDiscreteState(np.array([float(seed), 0.0]))  # seed, next draw index
@@ -128,11 +132,13 @@ class VelocityCommandSource(LeafSystem):
         context.get_mutable_discrete_state(self._stream).SetFromVector([float(seed), 0.0])
 
     def DoStartStream(self, context, discrete_state):
-        """The episode's first draw, and when the next one comes (from the episode's start at t = 0)."""
-        seed = context.get_discrete_state(self._stream).get_value()[0]
+        """The episode's first draw and, with first_change_random, when the next one comes (the periodic
+        event keeps the fixed period otherwise)."""
         self.DoDrawCommand(context, discrete_state)
-        first = first_change_time(self._ranges, int(seed), self._tick if self._tick is not None else 1.0)
-        discrete_state.get_mutable_vector(self._next_change).SetFromVector([context.get_time() + first])
+        if self._ranges.first_change_random:
+            seed = context.get_discrete_state(self._stream).get_value()[0]
+            first = first_change_time(self._ranges, int(seed), self._tick)
+            discrete_state.get_mutable_vector(self._next_change).SetFromVector([context.get_time() + first])
 
     def DoCheckChange(self, context, discrete_state):
         next_change = context.get_discrete_state(self._next_change).get_value()[0]
