@@ -279,6 +279,7 @@ def test_a_morphology_yaml_file_is_evaluated_like_a_reference_robot(hold_pose, t
     (["--range-fraction", "1.5"], "range_fraction"), (["--stair-heights", "0.1"], "--stair-heights"),
     (["--robots", "spot"], "unknown robot"), (["--workers", "0"], "--workers"),
     (["--time-step", "-0.001"], "time_step"),
+    (["--protocol", "sweep", "--push-speeds", "0,fast"], "--push-speeds: expected comma-separated numbers"),
 ])
 def test_cli_evaluate_bad_input_exits_2(hold_pose, tmp_path, capsys, extra, message):
     code = main(["evaluate", "--checkpoint", str(hold_pose), "--protocol", "success", "--out", str(tmp_path),

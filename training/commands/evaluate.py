@@ -68,11 +68,15 @@ def _overrides(args) -> dict:
     for name, (text, parse) in lists.items():
         if text is None:
             continue
+        flag = {"parameters": "--sweep", "added_mass_fractions": "--mass-fractions",
+                "max_heights": "--stair-heights", "step_sizes": "--stair-steps"}.get(name, f"--{name}")
+        flag = flag.replace("_", "-")
         if name not in protocol_fields.get(args.protocol, set()):
-            flag = {"parameters": "--sweep", "added_mass_fractions": "--mass-fractions",
-                    "max_heights": "--stair-heights", "step_sizes": "--stair-steps"}.get(name, f"--{name}")
-            raise ValueError(f"{flag.replace('_', '-')}: not an option of the {args.protocol} protocol")
-        out[name] = parse(text)
+            raise ValueError(f"{flag}: not an option of the {args.protocol} protocol")
+        try:
+            out[name] = parse(text)
+        except ValueError as err:
+            raise ValueError(f"{flag}: {err}") from None
     return out
 
 
