@@ -47,9 +47,6 @@ from training.checkpoint_files import checkpoint_file, checkpoint_iteration, che
 SUMMARY_WINDOW = 20
 """Iterations averaged for the "final" metrics of a stage."""
 
-SMOOTHING = 20
-"""Iterations of the running mean drawn over the raw curves."""
-
 FINAL_KEYS = ("reward/lin_vel", "reward/ang_vel", "reward/total_per_step", "episode/length_s",
               "episode/terminated_fraction", "policy/learning_rate", "policy/action_std", "loss/estimator",
               "perf/samples_per_s")
@@ -203,66 +200,6 @@ def summarize(stages: list[Stage], status: str | None = None, started_from: dict
                     "where the last stage trained unless it was copied"}
 
 
-def _running_mean(y: np.ndarray, window: int) -> np.ndarray:
-    """Trailing mean over up to `window` points (shorter at the start)."""
-    c = np.concatenate([[0.0], np.cumsum(y)])
-    n = np.arange(1, len(y) + 1)
-    lo = np.maximum(0, n - window)
-    return (c[n] - c[lo]) / (n - lo)
-
-
-def plot_training_curve(stages: list[Stage], path: Path) -> Path:
-    """training_curve.png: per-iteration metrics against cumulative samples, stage boundaries dashed."""
-    from training.evaluation.plots import _pyplot, _save
-
-    plt = _pyplot()
-    panels = [("reward per step: tracking", ("reward/lin_vel", "reward/ang_vel")),
-              ("reward per step: total, as trained", ("reward/total_per_step",)),
-              ("fraction of the commanded motion achieved (dots: policy mean)",
-               ("tracking/planar_speed_ratio", "tracking/yaw_rate_ratio",
-                "policy_mean/planar_speed_ratio", "policy_mean/yaw_rate_ratio")),
-              ("penalty curriculum k_c", ("curriculum/penalty_scale",)),
-              ("episode length (s)", ("episode/length_s",)),
-              ("early-terminated fraction (all; by self-collision)",
-               ("episode/terminated_fraction", "episode/terminated_by/self_collision")),
-              ("learning rate", ("policy/learning_rate",)),
-              ("action std / estimator loss", ("policy/action_std", "loss/estimator"))]
-    fig, axes = plt.subplots(4, 2, figsize=(10, 10.5), sharex=True)
-    offset, boundaries, labelled = 0, [], set()
-    for s in stages:
-        n = s.samples_per_iteration
-        for ax, (title, keys) in zip(axes.flat, panels):
-            for key, colour in zip(keys, ("tab:blue", "tab:orange") * 2):
-                pts = [(offset + r["iteration"] * n, r[key]) for r in s.metrics
-                       if isinstance(r.get(key), (int, float)) and np.isfinite(r[key])]
-                if pts and key.startswith("policy_mean/"):  # a probe every few iterations: each one shown
-                    x, y = np.array(pts).T
-                    ax.plot(x / 1e6, y, "o-", color=colour, ms=3, lw=0.8, mfc="white",
-                            label=None if key in labelled else "mean " + key.split("/")[-1])
-                    labelled.add(key)
-                elif pts:
-                    x, y = np.array(pts).T
-                    # Per-iteration values are noisy (a few thousand samples each): raw faint, a running
-                    # mean over SMOOTHING iterations on top.
-                    ax.plot(x / 1e6, y, color=colour, lw=0.5, alpha=0.3)
-                    ax.plot(x / 1e6, _running_mean(y, SMOOTHING), color=colour, lw=1.2,
-                            label=None if key in labelled else key.split("/")[-1])
-                    labelled.add(key)
-            ax.set_title(title, fontsize=9)
-        offset += len(s.metrics) * n
-        boundaries.append(offset)
-    for ax in axes.flat:
-        for b in boundaries[:-1]:
-            ax.axvline(b / 1e6, color="grey", ls="--", lw=0.8)
-        if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=7)
-    axes.flat[6].set_yscale("log")
-    axes.flat[7].set_yscale("log")
-    for ax in axes[-1]:
-        ax.set_xlabel("samples (millions)")
-    fig.suptitle(f"{stages[-1].config['env']['variant']}: " + " -> ".join(s.run_dir.name for s in stages), fontsize=10)
-    fig.tight_layout()
-    return _save(fig, path)
 
 
 STANDARD_EVALUATIONS = {
@@ -346,13 +283,16 @@ def evaluate_shipped(destination, segments: int | None = None, seconds: float | 
     return out
 
 
-def export_run(run_dir, destination, iteration: int | str | None = None, status: str | None = None) -> dict:
+def export_run(run_dir, destination, iteration: int | str | None = None, status: str | None = None,
+               average: list[int] | None = None) -> dict:
     """Copy checkpoint `iteration` (default: the newest; 'best': the best policy-mean probe's, per
-    checkpoints/best.json) of `run_dir` to `destination`; see the module docstring.
-
-    Returns the training summary. Files are written atomically (tmp + rename); nothing in `run_dir` changes.
+    checkpoints/best.json) of `run_dir` to `destination`, or with `average` the mean of the weights of
+    those checkpoints (training/weight_average.py; the lineage is the newest member's); see the module
+    docstring. Returns the training summary. Files are written atomically (tmp + rename); nothing in
+    `run_dir` changes.
     """
     from systems.checkpoint import load_checkpoint
+    from training.weight_average import averaged_run_payload
 
     run_dir, destination = Path(run_dir), Path(destination)
     checkpoint_dir = run_dir / "checkpoints"
@@ -361,7 +301,11 @@ def export_run(run_dir, destination, iteration: int | str | None = None, status:
     available = checkpoint_iterations(checkpoint_dir, "model")
     if not available:
         raise ValueError(f"run_dir: no model_*.pt checkpoint in {checkpoint_dir}")
-    if iteration == "best":
+    if average is not None:
+        if iteration is not None:
+            raise ValueError("--average: names the checkpoints itself; leave out --iteration")
+        payload, iteration = averaged_run_payload(checkpoint_dir, average)
+    elif iteration == "best":
         best = read_best(checkpoint_dir)
         if best is None:
             raise ValueError(f"--iteration: best: {run_dir} has no checkpoints/best.json (runner.keep_best "
@@ -371,18 +315,21 @@ def export_run(run_dir, destination, iteration: int | str | None = None, status:
         iteration = available[-1]
     elif iteration not in available:
         raise ValueError(f"--iteration: {iteration} is not among the checkpoints of {run_dir}: {available}")
-    source = checkpoint_file(checkpoint_dir, iteration)
-    load_checkpoint(source)  # refuses a checkpoint that would not load later
+    if average is None:
+        load_checkpoint(checkpoint_file(checkpoint_dir, iteration))  # refuses one that would not load later
+        payload = torch.load(checkpoint_file(checkpoint_dir, iteration), map_location="cpu", weights_only=True)
 
     stages = lineage(run_dir, iteration)
     summary = summarize(stages, status, exported_start(stages))
+    if average is not None:
+        summary["weight_average"] = {"iterations": payload["extra"]["weight_average"]["iterations"]}
     destination.mkdir(parents=True, exist_ok=True)
-
-    payload = torch.load(source, map_location="cpu", weights_only=True)
     payload.setdefault("extra", {})["training"] = json.loads(json.dumps(summary))
     _atomic(destination / "policy.pt", lambda p: torch.save(payload, p))
     _atomic(destination / "config.yaml", lambda p: shutil.copyfile(run_dir / "config.yaml", p))
     _atomic(destination / "training.json", lambda p: Path(p).write_text(json.dumps(summary, indent=2) + "\n"))
+    from training.training_curve import plot_training_curve
+
     plot_training_curve(stages, destination / "training_curve.png")
     # Reports of an earlier export describe other weights: gone, so the README cannot mix them up.
     shutil.rmtree(destination / "evaluation", ignore_errors=True)

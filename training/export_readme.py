@@ -175,6 +175,7 @@ def _readme(summary: dict, destination: Path) -> str:
     lines += ["## How it was trained", "",
              (f"{summary['total_samples'] / 1e6:.2f} M samples in {hours(summary['total_wall_seconds'])} of "
              f"training time, in {len(summary['stages'])} stage(s){_start_clause(summary, hours)}:"), "",
+             *_average_clause(summary),
              ("| stage | config | iterations | samples | wall time | samples/s | envs x steps | workers | "
              "lin_vel/step (last 20) | episode s | terminated | policy mean: planar / yaw / falls (iteration) |"),
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -198,6 +199,17 @@ def _readme(summary: dict, destination: Path) -> str:
               ("Resolved settings of the last stage: `config.yaml`; every stage: `training.json`; curves: "
               "`training_curve.png`. How to reproduce or extend it: docs/training.md."), ""]
     return "\n".join(lines)
+
+
+def _average_clause(summary: dict) -> list[str]:
+    """The lines saying the weights are a mean of checkpoints (`ppal export --average`), if they are."""
+    average = summary.get("weight_average")
+    if not average:
+        return []
+    its = average["iterations"]
+    return [(f"The weights are the mean of the weights of iterations {', '.join(map(str, its))} of the last stage "
+             f"(`ppal export --average`, training/weight_average.py; the observation normalisers are iteration "
+             f"{its[-1]}'s); the table counts the training up to iteration {its[-1]}."), ""]
 
 
 def _probe_cell(probe: dict | None) -> str:

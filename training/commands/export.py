@@ -21,6 +21,10 @@ def register(subparsers) -> None:
     p.add_argument("--iteration", type=_iteration, default=None,
                    help="which checkpoint: an iteration, or 'best' for the best policy-mean probe's "
                         "(checkpoints/best.json, runner.keep_best); default: the newest")
+    p.add_argument("--average", type=_iterations, default=None, metavar="ITERATIONS",
+                   help="instead of one checkpoint: the mean of the weights of these checkpoints of the run "
+                        "(comma-separated iterations, e.g. 250,275,300; the normalisers are the newest's; "
+                        "training/weight_average.py)")
     p.add_argument("--to", type=Path, default=None,
                    help="destination directory (default: the repository's checkpoints/<variant>/)")
     p.add_argument("--evaluate", action="store_true",
@@ -65,6 +69,13 @@ def _iteration(text: str) -> int | str:
         raise argparse.ArgumentTypeError(f"must be an integer or 'best', got {text!r}") from None
 
 
+def _iterations(text: str) -> list[int]:
+    try:
+        return [int(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be comma-separated integers, got {text!r}") from None
+
+
 def run(args) -> int:
     import yaml
 
@@ -89,7 +100,7 @@ def run(args) -> int:
     if not args.evaluate and (args.segments is not None or args.seconds is not None or args.workers is not None
                               or args.terrain):
         raise ValueError("--segments/--seconds/--workers/--terrain: only with --evaluate or --reevaluate")
-    summary = export_run(args.run_dir, destination, args.iteration, args.status)
+    summary = export_run(args.run_dir, destination, args.iteration, args.status, args.average)
     result = {"destination": str(destination), **summary}
     if args.evaluate:
         result["evaluation"] = _evaluate(args, destination)
@@ -110,9 +121,10 @@ def _evaluate(args, destination) -> dict:
 
 
 def _reevaluate(args) -> int:
-    if args.run_dir is not None or args.iteration is not None or args.to is not None or args.status is not None:
+    if (args.run_dir is not None or args.iteration is not None or args.to is not None or args.status is not None
+            or args.average is not None):
         raise ValueError("--reevaluate: evaluates a shipped controller in place; run_dir, --iteration, --to and "
-                         "--status are for an export")
+                         "--status (and --average) are for an export")
     destination = args.reevaluate
     evaluation = _evaluate(args, destination)
     result = {"destination": str(destination), "evaluation": evaluation}
@@ -124,7 +136,8 @@ def _reevaluate(args) -> int:
 def _set_status(args) -> int:
     from training.export_readme import set_status
 
-    others = [flag for flag, value in [("run_dir", args.run_dir), ("--iteration", args.iteration), ("--to", args.to),
+    others = [flag for flag, value in [("run_dir", args.run_dir), ("--iteration", args.iteration),
+                                       ("--average", args.average), ("--to", args.to),
                                        ("--reevaluate", args.reevaluate), ("--evaluate", args.evaluate or None),
                                        ("--only", args.only), ("--terrain", args.terrain or None)]
               if value is not None]
