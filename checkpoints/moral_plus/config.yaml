@@ -1,8 +1,9 @@
-name: moral_plus_1ms_std01
+name: moral_plus_1ms_desync
 env:
   variant: moral_plus
   robots: [a1, aliengo, anymal_b, anymal_c]
   terrain_kinds: [flat]
+  terrain_weights: {}
   episode_length_s: 20.0
   rebuild_period_s: 20.0
   simulation:
@@ -21,11 +22,13 @@ env:
     zero_fraction: 0.1
     turn_fraction: 0.1
     resample_period: 4.0
+    first_change_random: true
   joint_controller: plant_pd
   admission: true
   vectorized: true
   robots_per_plant: 2
   terminate_on_posture: false
+  heightmap_noise: [0.02, 0.1]
   posture_min_height: 0.5
 ppo:
   gamma: 0.997
@@ -46,6 +49,7 @@ ppo:
   estimator_training: separate
   estimator_learning_rate: 0.0001
   action_smoothness_coef: 0.0
+  critic_warmup_learning_rate: 0.001
 runner:
   num_envs: 512
   steps_per_env: 32
@@ -61,8 +65,11 @@ runner:
   action_noise_correlation: 0.0
   worker_timeout_s: 900.0
   max_worker_restarts: 20
-  init_checkpoint: checkpoints/in_progress/moral_plus_1ms_turn/checkpoints/model_000094.pt
+  init_checkpoint: checkpoints/in_progress/moral_plus_1ms_std01/checkpoints/model_000161.pt
   init_widen_actor: false
+  init_fresh_critic: false
+  init_curricula: true
+  critic_warmup_iterations: 0
   tensorboard: true
   progress: false
   mean_probe_every: 20
@@ -101,6 +108,8 @@ robot_curriculum:
     walk_reach: 1.5
     walk_jitter: 0.05
     falls_forfeit_episode: true
+    skip_slow_commands: false
+    nearest_when_none_in_band: false
     max_admission_tries: 10
   sampling:
     hip_position: 0.15
@@ -111,6 +120,8 @@ robot_curriculum:
     pd_gain: 0.2
     torque_limit: 0.2
     foot_radius: 0.15
+    nominal_hfe: 0.0
+    nominal_kfe: 0.0
   reference_in_first_slot: true
 terrain_curriculum:
   particle_filter:
@@ -123,6 +134,8 @@ terrain_curriculum:
     walk_reach: 1.5
     walk_jitter: 0.05
     falls_forfeit_episode: true
+    skip_slow_commands: false
+    nearest_when_none_in_band: false
     max_admission_tries: 10
   sampling_range:
     initial: 0.1
