@@ -172,10 +172,9 @@ def _readme(summary: dict, destination: Path) -> str:
              f"(`--checkpoint {destination.as_posix()}/policy.pt`); {where}."), ""]
     if summary.get("status"):
         lines += [f"**Status:** {summary['status']}", ""]
-    lines += ["## How it was trained", "",
+    lines += ["## How it was trained", "", *_average_clause(summary),
              (f"{summary['total_samples'] / 1e6:.2f} M samples in {hours(summary['total_wall_seconds'])} of "
              f"training time, in {len(summary['stages'])} stage(s){_start_clause(summary, hours)}:"), "",
-             *_average_clause(summary),
              ("| stage | config | iterations | samples | wall time | samples/s | envs x steps | workers | "
              "lin_vel/step (last 20) | episode s | terminated | policy mean: planar / yaw / falls (iteration) |"),
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -209,7 +208,7 @@ def _average_clause(summary: dict) -> list[str]:
     its = average["iterations"]
     return [(f"The weights are the mean of the weights of iterations {', '.join(map(str, its))} of the last stage "
              f"(`ppal export --average`, training/weight_average.py; the observation normalisers are iteration "
-             f"{its[-1]}'s); the table counts the training up to iteration {its[-1]}."), ""]
+             f"{its[-1]}'s); the training below counts up to iteration {its[-1]}."), ""]
 
 
 def _probe_cell(probe: dict | None) -> str:

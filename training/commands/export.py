@@ -123,8 +123,8 @@ def _evaluate(args, destination) -> dict:
 def _reevaluate(args) -> int:
     if (args.run_dir is not None or args.iteration is not None or args.to is not None or args.status is not None
             or args.average is not None):
-        raise ValueError("--reevaluate: evaluates a shipped controller in place; run_dir, --iteration, --to and "
-                         "--status (and --average) are for an export")
+        raise ValueError("--reevaluate: evaluates a shipped controller in place; run_dir, --iteration, --average, "
+                         "--to and --status are for an export")
     destination = args.reevaluate
     evaluation = _evaluate(args, destination)
     result = {"destination": str(destination), "evaluation": evaluation}
