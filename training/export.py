@@ -14,7 +14,10 @@ What lands in the destination (``ppal export RUN_DIR``):
   ``policy.pt`` (no run directory behind it) keeps that export's own record
   under ``started_from``, and ``lineage_samples`` / ``lineage_wall_seconds``
   count both.
-- ``training_curve.png``: rewards, the fraction of the commanded motion achieved,
+- With ``--average N,M,...`` (:func:`training.weight_average.averaged_run_payload`) ``policy.pt``
+  holds the mean of the weights of those checkpoints of the run (the newest member's normalisers,
+  config and lineage) and training.json a ``weight_average`` entry naming them.
+- ``training_curve.png`` (training/training_curve.py): rewards, the fraction of the commanded motion achieved,
   the penalty curriculum, episode length, terminations, learning rate, action std
   and estimator loss against samples, every stage of the lineage.
 - ``README.md``: the summary in words, written from training.json
@@ -198,8 +201,6 @@ def summarize(stages: list[Stage], status: str | None = None, started_from: dict
             "note": "wall_seconds sums the iterations' time (collection + PPO update), probe_seconds the "
                     "policy-mean probes' (policy_mean: the last one); machine is where the export ran, which is "
                     "where the last stage trained unless it was copied"}
-
-
 
 
 STANDARD_EVALUATIONS = {
