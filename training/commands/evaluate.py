@@ -58,19 +58,20 @@ def _overrides(args) -> dict:
         out.update(_read_config(args.config))
     flags = {"segments": args.segments, "segment_seconds": args.seconds, "range_fraction": args.range_fraction,
              "seed": args.seed, "time_step": args.time_step}
-    lists = {"parameters": (args.sweep, comma_names), "added_mass_fractions": (args.mass_fractions, comma_floats),
-             "push_speeds": (args.push_speeds, comma_floats), "frictions": (args.frictions, comma_floats),
-             "max_heights": (args.stair_heights, comma_floats), "step_sizes": (args.stair_steps, comma_floats),
-             "terrains": (args.terrains, comma_names), "payloads": (args.payloads, comma_floats)}
+    lists = {"parameters": ("--sweep", args.sweep, comma_names),
+             "added_mass_fractions": ("--mass-fractions", args.mass_fractions, comma_floats),
+             "push_speeds": ("--push-speeds", args.push_speeds, comma_floats),
+             "frictions": ("--frictions", args.frictions, comma_floats),
+             "max_heights": ("--stair-heights", args.stair_heights, comma_floats),
+             "step_sizes": ("--stair-steps", args.stair_steps, comma_floats),
+             "terrains": ("--terrains", args.terrains, comma_names),
+             "payloads": ("--payloads", args.payloads, comma_floats)}
     protocol_fields = {"sweep": {"parameters", "added_mass_fractions", "push_speeds", "frictions"},
                        "stairs": {"max_heights", "step_sizes"}, "tracking": {"terrains", "payloads"}}
     out.update({k: v for k, v in flags.items() if v is not None})
-    for name, (text, parse) in lists.items():
+    for name, (flag, text, parse) in lists.items():
         if text is None:
             continue
-        flag = {"parameters": "--sweep", "added_mass_fractions": "--mass-fractions",
-                "max_heights": "--stair-heights", "step_sizes": "--stair-steps"}.get(name, f"--{name}")
-        flag = flag.replace("_", "-")
         if name not in protocol_fields.get(args.protocol, set()):
             raise ValueError(f"{flag}: not an option of the {args.protocol} protocol")
         try:
