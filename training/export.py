@@ -306,19 +306,8 @@ def export_run(run_dir, destination, iteration: int | str | None = None, status:
         if iteration is not None:
             raise ValueError("--average: names the checkpoints itself; leave out --iteration")
         payload, iteration = averaged_run_payload(checkpoint_dir, average)
-    elif iteration == "best":
-        best = read_best(checkpoint_dir)
-        if best is None:
-            raise ValueError(f"--iteration: best: {run_dir} has no checkpoints/best.json (runner.keep_best "
-                             "with runner.mean_probe_every writes it)")
-        iteration = best["iteration"]
-    if iteration is None:
-        iteration = available[-1]
-    elif iteration not in available:
-        raise ValueError(f"--iteration: {iteration} is not among the checkpoints of {run_dir}: {available}")
-    if average is None:
-        load_checkpoint(checkpoint_file(checkpoint_dir, iteration))  # refuses one that would not load later
-        payload = torch.load(checkpoint_file(checkpoint_dir, iteration), map_location="cpu", weights_only=True)
+    else:
+        payload, iteration = _checkpoint_payload(run_dir, available, iteration)
 
     stages = lineage(run_dir, iteration)
     summary = summarize(stages, status, exported_start(stages))
@@ -339,6 +328,27 @@ def export_run(run_dir, destination, iteration: int | str | None = None, status:
     write_readme(destination)
     load_checkpoint(destination / "policy.pt")
     return summary
+
+
+def _checkpoint_payload(run_dir: Path, available: list[int], iteration: int | str | None) -> tuple[dict, int]:
+    """(the payload, the iteration) of export_run's one checkpoint: `iteration`, the newest for None, the
+    best policy-mean probe's for 'best'; refused unless it is among `available` and loads."""
+    from systems.checkpoint import load_checkpoint
+
+    checkpoint_dir = run_dir / "checkpoints"
+    if iteration == "best":
+        best = read_best(checkpoint_dir)
+        if best is None:
+            raise ValueError(f"--iteration: best: {run_dir} has no checkpoints/best.json (runner.keep_best "
+                             "with runner.mean_probe_every writes it)")
+        iteration = best["iteration"]
+    if iteration is None:
+        iteration = available[-1]
+    elif iteration not in available:
+        raise ValueError(f"--iteration: {iteration} is not among the checkpoints of {run_dir}: {available}")
+    source = checkpoint_file(checkpoint_dir, iteration)
+    load_checkpoint(source)  # refuses a checkpoint that would not load later
+    return torch.load(source, map_location="cpu", weights_only=True), iteration
 
 
 def _atomic(path: Path, write) -> None:
