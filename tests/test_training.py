@@ -26,7 +26,7 @@ from systems.joint_pd_controller import JointPdController
 from systems.networks import make_networks
 from systems.reward import RewardSystem
 from systems.reward_terms import REWARD_TERMS, RewardWeights
-from training.checkpoint_files import latest_checkpoint
+from training.checkpoint_files import checkpoint_iterations, latest_checkpoint
 from training.config import (
     config_from_dict,
     config_to_dict,
@@ -37,6 +37,7 @@ from training.config import (
 )
 from training.runner import Runner
 from training.warm_start import can_widen, shares_actor, shares_networks
+from training.weight_average import averaged_run_payload
 from training.worker import RolloutRequest, RolloutWorker, WorkerSpec
 
 
@@ -303,6 +304,27 @@ def test_smoke_training_checkpoints_and_resumes(tmp_path, capsys):
     # A resumed run keeps its config: changing what the run is made of is refused, naming the option.
     assert main(["train", "--resume", str(run_dir), "--envs", "4"]) == 2
     assert "--envs" in capsys.readouterr().err
+
+
+def test_keep_models_every_spares_the_model_files_an_average_needs(tmp_path):
+    config = _tiny_config(iterations=5, checkpoint_every=1, keep_checkpoints=2, keep_models_every=2)
+    with Runner(config, tmp_path / "run", log=lambda m: None) as runner:
+        runner.train()
+    checkpoints = tmp_path / "run" / "checkpoints"
+    assert checkpoint_iterations(checkpoints, "state") == [4, 5]  # keep_checkpoints: 2
+    assert checkpoint_iterations(checkpoints, "model") == [2, 4, 5]  # 2 spared, 1 and 3 pruned
+    payload, newest = averaged_run_payload(checkpoints, [2, 4])
+    assert newest == 4 and payload["extra"]["weight_average"]["iterations"] == [2, 4]
+    # Prunes only, so a resume may change it, on record; a spared model file stays spared.
+    assert main(["train", "--resume", str(tmp_path / "run"), "--iterations", "6", "--keep-models-every", "0",
+                 "--json"]) == 0
+    assert checkpoint_iterations(checkpoints, "model") == [2, 5, 6]
+    assert "keep_models_every=0" in (tmp_path / "run" / "events.jsonl").read_text()
+    with pytest.raises(ValueError, match=r"runner.keep_models_every: must be 0 or a multiple of "
+                                         r"runner.checkpoint_every \(2\), got 3"):
+        _tiny_config(checkpoint_every=2, keep_models_every=3)
+    with pytest.raises(ValueError, match="runner.keep_models_every: must be an integer >= 0"):
+        _tiny_config(keep_models_every=-1)
 
 
 def test_a_killed_worker_is_replaced_and_training_goes_on(tmp_path):

@@ -165,6 +165,10 @@ class RunnerConfig:
     """Write a checkpoint every this many iterations (and at the end)."""
     keep_checkpoints: int = 5
     """How many of the newest checkpoints to keep."""
+    keep_models_every: int = 0
+    """Also keep the model file (not the optimiser state) of every checkpoint whose iteration is a multiple
+    of this, when pruning would drop it: the members of a later `ppal export --average`; 0: none.
+    A multiple of checkpoint_every. Prunes only, so a resumed run may change it."""
     action_std: float = 1.0
     """Fixed std of the Gaussian action (the paper: fixed; rsl_rl's init_noise_std 1.0)."""
     learn_action_std: bool = False
@@ -223,11 +227,15 @@ class RunnerConfig:
 
     def __post_init__(self):
         for name, lo in (("num_envs", 1), ("steps_per_env", 1), ("iterations", 0), ("workers", 1),
-                         ("checkpoint_every", 1), ("keep_checkpoints", 1), ("max_worker_restarts", 0), ("seed", 0),
+                         ("checkpoint_every", 1), ("keep_checkpoints", 1), ("keep_models_every", 0),
+                         ("max_worker_restarts", 0), ("seed", 0),
                          ("mean_probe_every", 0), ("mean_probe_envs", 1), ("critic_warmup_iterations", 0)):
             value = getattr(self, name)
             if not (isinstance(value, int) and value >= lo):
                 raise ValueError(f"runner.{name}: must be an integer >= {lo}, got {value!r}")
+        if self.keep_models_every % self.checkpoint_every:
+            raise ValueError(f"runner.keep_models_every: must be 0 or a multiple of runner.checkpoint_every "
+                             f"({self.checkpoint_every}), got {self.keep_models_every}")
         if self.workers > self.num_envs:
             raise ValueError(f"runner.workers: must be <= num_envs ({self.num_envs}), got {self.workers}")
         if self.backend not in BACKENDS:

@@ -25,8 +25,9 @@ Run directory::
 
 Both checkpoint files are written atomically (model first, state second; resume
 uses the newest iteration whose two files both exist), the newest
-``keep_checkpoints`` pairs are kept, and with ``keep_best`` the pair of the best policy-mean probe too
-(RUN_DIR/checkpoints/best.json; training/best_checkpoint.py).
+``keep_checkpoints`` pairs are kept, with ``keep_best`` the pair of the best policy-mean probe too
+(RUN_DIR/checkpoints/best.json; training/best_checkpoint.py), and with ``keep_models_every`` the model
+files of every so many iterations (the members of ``ppal export --average``).
 """
 
 import json
@@ -325,10 +326,11 @@ class Runner:
         return model
 
     def _prune(self) -> None:
-        keep = self.config.runner.keep_checkpoints
-        for i in set(checkpoint_iterations(self.checkpoint_dir, "state")[:-keep]) - {self.best.iteration}:
-            for prefix in ("model", "state"):
-                checkpoint_file(self.checkpoint_dir, i, prefix).unlink(missing_ok=True)
+        r = self.config.runner
+        for i in set(checkpoint_iterations(self.checkpoint_dir, "state")[:-r.keep_checkpoints]) - {self.best.iteration}:
+            checkpoint_file(self.checkpoint_dir, i, "state").unlink(missing_ok=True)
+            if not (r.keep_models_every and i % r.keep_models_every == 0):  # else a member for --average
+                checkpoint_file(self.checkpoint_dir, i, "model").unlink(missing_ok=True)
 
     def _load_curricula(self, state: dict) -> None:
         """The curricula of a state checkpoint: particles, SRs, the tracking scores gathered since their
@@ -373,7 +375,7 @@ class Runner:
         # config.yaml keeps the run's start; what a resume may change (how it executes) goes on record here.
         r = self.config.runner
         self._event(f"resumed with workers={r.workers} backend={r.backend} vectorized={self.config.env.vectorized} "
-                    f"iterations={r.iterations} mean_probe_every={r.mean_probe_every}")
+                    f"iterations={r.iterations} mean_probe_every={r.mean_probe_every} keep_models_every={r.keep_models_every}")
 
     def close(self) -> None:
         self.pool.close()

@@ -73,7 +73,7 @@ def averaged_run_payload(checkpoint_dir, iterations) -> tuple[dict, int]:
     missing = [i for i in iterations if i not in available]
     if missing:
         raise ValueError(f"--average: {missing} not among the checkpoints of {checkpoint_dir.parent}: {available} "
-                         "(runner.keep_checkpoints sets how many a run keeps)")
+                         "(runner.keep_checkpoints sets how many a run keeps, runner.keep_models_every which it keeps besides)")
     iterations = sorted(iterations)
     payload = average_checkpoints([checkpoint_file(checkpoint_dir, i) for i in iterations])
     payload["extra"]["weight_average"]["iterations"] = iterations

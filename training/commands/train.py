@@ -5,7 +5,7 @@ moral_plus, ppal, smoke) or a YAML file, with command-line overrides, and
 writes everything to its run directory (see training/runner.py).
 ``--resume RUN_DIR`` continues a run from its newest checkpoint with the
 config it was started with (only ``--iterations``, ``--checkpoint-every``,
-the worker placement options and ``--mean-probe-every`` may change).
+the worker placement options, ``--mean-probe-every`` and ``--keep-models-every`` may change).
 Ctrl-C (SIGINT) or SIGTERM stops cleanly after writing a checkpoint, also when
 the run was started in the background (``nohup ppal train ... &``), where the
 shell starts it with SIGINT ignored.
@@ -49,6 +49,9 @@ def register(subparsers) -> None:
     p.add_argument("--mean-probe-every", type=int, default=None, metavar="N",
                    help="every N iterations, log the policy mean's tracking without action noise (policy_mean/* "
                         "in metrics.jsonl; runner.mean_probe_every); observes only, so a resumed run may change it")
+    p.add_argument("--keep-models-every", type=int, default=None, metavar="N",
+                   help="also keep the model file of every N-th iteration from pruning, as members for ppal export "
+                        "--average (runner.keep_models_every); prunes only, so a resumed run may change it")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--no-tensorboard", action="store_true", help="no TensorBoard event files")
     add_json_flag(p)
@@ -79,7 +82,7 @@ def _resolve(args):
     overrides = {"iterations": args.iterations, "num_envs": args.envs, "steps_per_env": args.steps,
                  "workers": args.workers, "backend": args.backend, "ray_address": args.ray_address,
                  "seed": args.seed, "checkpoint_every": args.checkpoint_every,
-                 "mean_probe_every": args.mean_probe_every,
+                 "mean_probe_every": args.mean_probe_every, "keep_models_every": args.keep_models_every,
                  "init_checkpoint": None if args.init_checkpoint is None else str(args.init_checkpoint)}
     runner = dataclasses.replace(runner, **{k: v for k, v in overrides.items() if v is not None})
     if args.no_progress or args.json:
