@@ -7,13 +7,14 @@
 # train (the estimator at its 1e-4).
 # Why: under synchronised changes a batch is either all steady tracking or all step responses, and the
 # estimator's training RMSE swings 0.085 -> 0.19-0.26 m/s between the two (moral_plus_1ms_estimator).
-# Result (2026-12-24): 208 iterations in session 32, resumed to 403 in session 33 (6.60 M samples, 2.89 h),
-# committed resumable in checkpoints/in_progress/moral_plus_1ms_desync/ (its README has the probes). The
-# estimator's training RMSE keeps its mean (0.115) with a third of the swing. Single checkpoints swing
-# from probe to probe (ANYmal C's settled v_x 0.083 / 0.125 / 0.095 at 208 / 275 / 300); the mean of the
-# weights of the six checkpoints 225, 250, ..., 350 (ppal export --average) is the shipped MorAL+
-# (checkpoints/moral_plus/): on 40 fresh probe segments (80 %, --seed 2) v_x RMSE A1 0.133, ANYmal C 0.161
-# over all samples (161: 0.139, 0.172), settled 0.088, 0.087 (0.093, 0.090), falls 1 / 1 (0 / 2).
+# Result (2026-12-24): 208 iterations in session 32, resumed to 403 in session 33 and to 603 in session 34
+# (9.88 M samples, 4.29 h), committed resumable in checkpoints/in_progress/moral_plus_1ms_desync/ with every
+# 25th model file (its README has the probes). The estimator's training RMSE keeps its mean (0.107-0.117) with
+# a third of the swing. Single checkpoints swing from probe to probe (ANYmal C's settled v_x 0.083 / 0.125 /
+# 0.095 at 208 / 275 / 300); the mean of the weights of the seven checkpoints 350, 375, ..., 500 (ppal export
+# --average) is the shipped MorAL+ (checkpoints/moral_plus/): on 40 fresh probe segments (80 %, --seed 2) v_x
+# RMSE A1 0.132, ANYmal C 0.148 over all samples (the mean of 225-350 shipped before it: 0.133, 0.161; the
+# 161: 0.139, 0.172), settled 0.089, 0.065 (0.088, 0.087; 0.093, 0.090), falls 0 / 1 (1 / 1; 0 / 2).
 name: moral_plus_1ms_desync
 env:
   variant: moral_plus
