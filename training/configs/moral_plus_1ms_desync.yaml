@@ -7,8 +7,8 @@
 # train (the estimator at its 1e-4).
 # Why: under synchronised changes a batch is either all steady tracking or all step responses, and the
 # estimator's training RMSE swings 0.085 -> 0.19-0.26 m/s between the two (moral_plus_1ms_estimator).
-# Result (2026-12-24): 208 iterations in session 32, resumed to 403 in session 33 and to 603 in session 34
-# (9.88 M samples, 4.29 h), committed resumable in checkpoints/in_progress/moral_plus_1ms_desync/ with every
+# Result (2026-12-24): 208 iterations in session 32, resumed to 403 in session 33 and to 696 in session 34
+# (11.40 M samples, 4.78 h), committed resumable in checkpoints/in_progress/moral_plus_1ms_desync/ with every
 # 25th model file (its README has the probes). The estimator's training RMSE keeps its mean (0.107-0.117) with
 # a third of the swing. Single checkpoints swing from probe to probe (ANYmal C's settled v_x 0.083 / 0.125 /
 # 0.095 at 208 / 275 / 300); the mean of the weights of the seven checkpoints 350, 375, ..., 500 (ppal export
