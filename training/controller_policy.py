@@ -17,6 +17,14 @@ Two ways to train the estimator (``ppo.estimator_training``):
   starts at 1.
 
 The auxiliary loss is MSE(v, v*) + MSE(o_m, o_m*) with the targets read from o^v.
+
+``ppo.estimator_reads_command`` false (ours; the paper's o^h carries the command) holds the
+estimator's first-layer weights on the command entries of o^H at zero
+(:func:`stop_estimator_reading_command`), so v* and o_m* are functions of the proprioception alone.
+Why: trained on rollouts where v mostly follows the command, an estimator that reads it leans on it
+(dv*_x/dcmd_x about 0.57 for the shipped MorAL+ on A1), and after a command jump its v* runs ahead of
+v (65 % of the jump after 0.05 s against v's 31 %), so the actor sees a third of the error it has to
+close (docs/training.md, "The estimator reads the command").
 """
 
 from __future__ import annotations
@@ -25,14 +33,32 @@ import torch
 from torch import nn
 
 from systems.networks import ControllerNetworks
+from systems.observation_history import OBS_COMMAND
 from systems.policy import actor_observation_layout
-from systems.variants import DESCRIPTOR_SIZE, PROPRIO_OBS_SIZE, VELOCITY_SIZE
+from systems.variants import DESCRIPTOR_SIZE, HISTORY_LENGTH, PROPRIO_OBS_SIZE, VELOCITY_SIZE
 
 NUM_JOINTS = 12
 # Where the estimator's targets sit in o^v: v (3), o^h (45), q^n (12), o_m (17), ...
 CRITIC_VELOCITY = slice(0, VELOCITY_SIZE)
 CRITIC_DESCRIPTOR_START = VELOCITY_SIZE + PROPRIO_OBS_SIZE + NUM_JOINTS
 CRITIC_DESCRIPTOR = slice(CRITIC_DESCRIPTOR_START, CRITIC_DESCRIPTOR_START + DESCRIPTOR_SIZE)
+# The entries of o^H (newest frame first) that hold the velocity command: 3 per frame.
+HISTORY_COMMAND_COLUMNS = [frame * PROPRIO_OBS_SIZE + c for frame in range(HISTORY_LENGTH)
+                           for c in range(OBS_COMMAND.start, OBS_COMMAND.stop)]
+
+
+def stop_estimator_reading_command(networks: ControllerNetworks) -> None:
+    """Zero the estimator's first-layer weights on HISTORY_COMMAND_COLUMNS and, once per weight tensor,
+    mask their gradients, so no optimiser moves them again (Adam moves a weight whose gradient has
+    always been 0 by exactly 0). Call it after loading weights into `networks`; it is idempotent."""
+    weight = networks.estimator.mlp.linear_layers()[0].weight
+    with torch.no_grad():
+        weight[:, HISTORY_COMMAND_COLUMNS] = 0.0
+    if not getattr(weight, "command_gradient_masked", False):
+        mask = torch.ones_like(weight)
+        mask[:, HISTORY_COMMAND_COLUMNS] = 0.0
+        weight.register_hook(lambda grad: grad * mask)
+        weight.command_gradient_masked = True
 
 
 def with_estimates(actor_obs: torch.Tensor, estimate: torch.Tensor, variant: str) -> torch.Tensor:

@@ -41,7 +41,12 @@ import yaml
 from systems.checkpoint import load_checkpoint, save_checkpoint
 from training.checkpoint_files import checkpoint_file
 from training.config import TrainConfig, config_to_dict, save_config
-from training.controller_policy import CRITIC_DESCRIPTOR, CRITIC_VELOCITY, with_estimates
+from training.controller_policy import (
+    CRITIC_DESCRIPTOR,
+    CRITIC_VELOCITY,
+    stop_estimator_reading_command,
+    with_estimates,
+)
 from training.metrics import estimator_errors, speed_ratios
 
 
@@ -119,6 +124,8 @@ def distill(teacher_checkpoint, train_config: TrainConfig, run_dir, config: Dist
                          f"{train_config.env.variant!r}")
     teacher.eval()
     student = copy.deepcopy(teacher)
+    if not train_config.ppo.estimator_reads_command:  # the student's estimator learns without the command
+        stop_estimator_reading_command(student)
     (run_dir / "checkpoints").mkdir(parents=True, exist_ok=True)
     env_config = dataclasses.replace(train_config, name=f"{train_config.name}_distill", runner=dataclasses.replace(
         train_config.runner, num_envs=config.num_envs, steps_per_env=config.steps_per_env, workers=1,

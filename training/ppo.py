@@ -83,6 +83,12 @@ class PPOConfig:
     deviations: at 1e-3 a fresh run's update overflowed in its second iteration. From a trained
     estimator 1e-3 is safe (MorAL+ stage 12)."""
 
+    estimator_reads_command: bool = True
+    """Whether the estimator reads the velocity command in o^H (the paper's o^h carries it). False
+    (ours) holds its first-layer weights on those entries at zero from the start of the run
+    (training/controller_policy.py), so v* is the proprioception's alone and cannot run ahead of the
+    robot after a command jump."""
+
     action_smoothness_coef: float = 0.0
     """Weight of a temporal smoothness loss on the policy mean (ours, not the paper's; 0 = off, the
     paper's loss): coef x the mean, over consecutive steps of one episode in the rollout, of
@@ -118,6 +124,8 @@ class PPOConfig:
             raise ValueError(f"ppo.schedule: must be 'adaptive' or 'fixed', got {self.schedule!r}")
         if self.estimator_training not in ("separate", "joint"):
             raise ValueError(f"ppo.estimator_training: must be 'separate' or 'joint', got {self.estimator_training!r}")
+        if type(self.estimator_reads_command) is not bool:  # as env.terminate_on_posture
+            raise ValueError(f"ppo.estimator_reads_command: must be true or false, got {self.estimator_reads_command!r}")
 
 
 class PPO:

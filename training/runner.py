@@ -42,6 +42,7 @@ from diagrams.commands.output import to_plain
 from systems.checkpoint import atomic_torch_save, load_checkpoint, save_checkpoint
 from systems.networks import NetworkConfig, make_networks
 from systems.reward_terms import REWARD_TERMS
+from systems.variants import HISTORY_OBS_SIZE
 from training.best_checkpoint import BestProbe
 from training.checkpoint_files import (
     checkpoint_file,
@@ -51,7 +52,7 @@ from training.checkpoint_files import (
     truncate_metrics,
 )
 from training.config import TrainConfig, config_to_dict, save_config
-from training.controller_policy import ControllerPolicy
+from training.controller_policy import ControllerPolicy, stop_estimator_reading_command
 from training.curriculum import TrackingScores, skip_slow_commands
 from training.env import TERMINATION_CAUSES
 from training.mean_probe import probe_policy_mean
@@ -60,8 +61,6 @@ from training.pool import make_pool
 from training.ppo import PPO
 from training.warm_start import initialise_from_checkpoint
 from training.worker import RolloutRequest, WorkerSpec, curriculum_snapshot, make_curricula
-
-HISTORY_SIZE = 270
 
 
 def _split(total: int, parts: int) -> list[int]:
@@ -100,8 +99,10 @@ class Runner:
             if r.init_curricula:
                 self._continue_curricula(Path(r.init_checkpoint))
             save_config(config, self.run_dir / "config.yaml")
+        if not config.ppo.estimator_reads_command:  # after any load, before the first rollout
+            stop_estimator_reading_command(self.networks)
         sizes = {"actor": self.networks.actor.mlp.input_size, "critic": self.networks.critic.mlp.input_size,
-                 "history": HISTORY_SIZE}
+                 "history": HISTORY_OBS_SIZE}
         self.ppo.init_storage(self.steps, self.num_envs, sizes, 12)
         # Worker streams depend on where the run (re)starts, so a resumed run does not replay them.
         specs = [WorkerSpec(config_to_dict(config), i, k, seed=r.seed * 1_000_003 + self.iteration)
