@@ -22,7 +22,7 @@ The auxiliary loss is MSE(v, v*) + MSE(o_m, o_m*) with the targets read from o^v
 estimator's first-layer weights on the command entries of o^H at zero
 (:func:`stop_estimator_reading_command`), so v* and o_m* are functions of the proprioception alone.
 Why: trained on rollouts where v mostly follows the command, an estimator that reads it leans on it
-(dv*_x/dcmd_x about 0.57 for the shipped MorAL+ on A1), and after a command jump its v* runs ahead of
+(dv*_x/dcmd_x about 0.6 for the shipped MorAL+ on A1), and after a command jump its v* runs ahead of
 v (65 % of the jump after 0.05 s against v's 31 %), so the actor sees a third of the error it has to
 close (docs/training.md, "The estimator reads the command").
 """
