@@ -24,7 +24,7 @@ estimator's first-layer weights on the command entries of o^H at zero
 Why: trained on rollouts where v mostly follows the command, an estimator that reads it leans on it
 (dv*_x/dcmd_x about 0.6 for the shipped MorAL+ on A1), and after a command jump its v* runs ahead of
 v (65 % of the jump after 0.05 s against v's 31 %), so the actor sees a third of the error it has to
-close (docs/training.md, "The estimator reads the command").
+close (docs/training.md, "The estimator reads the command", where a stage with it tracked worse).
 """
 
 from __future__ import annotations
@@ -57,7 +57,7 @@ def stop_estimator_reading_command(networks: ControllerNetworks) -> None:
     if not getattr(weight, "command_gradient_masked", False):
         mask = torch.ones_like(weight)
         mask[:, HISTORY_COMMAND_COLUMNS] = 0.0
-        weight.register_hook(lambda grad: grad * mask)
+        weight.register_hook(lambda grad: grad * mask.to(grad.device))
         weight.command_gradient_masked = True
 
 

@@ -87,7 +87,7 @@ class PPOConfig:
     """Whether the estimator reads the velocity command in o^H (the paper's o^h carries it). False
     (ours) holds its first-layer weights on those entries at zero from the start of the run
     (training/controller_policy.py), so v* is the proprioception's alone and cannot run ahead of the
-    robot after a command jump."""
+    robot after a command jump. Tried on MorAL+ (moral_plus_1ms_nocmd): it tracked worse."""
 
     action_smoothness_coef: float = 0.0
     """Weight of a temporal smoothness loss on the policy mean (ours, not the paper's; 0 = off, the
