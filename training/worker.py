@@ -27,6 +27,7 @@ from diagrams.admission import stand_test
 from models.terrain.factory import KIND_PROBABILITIES, terrain_from_config
 from systems.networks import NetworkConfig, make_networks
 from systems.reward_terms import REWARD_TERMS, total_reward
+from systems.variants import HISTORY_OBS_SIZE
 from training.config import config_from_dict
 from training.curriculum import RobotCurriculum, TerrainCurriculum, slow_linear_commands, tracking_indicators
 from training.env import EnvSlot, World
@@ -65,7 +66,7 @@ class RolloutResult:
     timeout_index: np.ndarray  # (M, 2): (t, k) of time-outs
     timeout_critic: np.ndarray  # (M, C): o^v of the state each of those episodes was cut in
     last_critic: np.ndarray  # (K, C)
-    last_history: np.ndarray  # (K, 270)
+    last_history: np.ndarray  # (K, HISTORY_OBS_SIZE = 270)
     robot_ids: np.ndarray  # (T, K) robot configuration id of each step
     terrain_ids: np.ndarray  # (T, K)
     is_zero: np.ndarray
@@ -118,7 +119,7 @@ def empty_rollout(T: int, K: int, actor_size: int, critic_size: int) -> dict:
     """The (T, K, ...) arrays of a RolloutResult a worker fills step by step, zeroed."""
     return {
         "actor": np.zeros((T, K, actor_size), np.float32), "critic": np.zeros((T, K, critic_size), np.float32),
-        "history": np.zeros((T, K, 270), np.float32), "actions": np.zeros((T, K, 12), np.float32),
+        "history": np.zeros((T, K, HISTORY_OBS_SIZE), np.float32), "actions": np.zeros((T, K, 12), np.float32),
         "rewards": np.zeros((T, K), np.float32), "reward_terms": np.zeros((T, K, len(REWARD_TERMS)), np.float32),
         "dones": np.zeros((T, K), bool), "timeouts": np.zeros((T, K), bool),
         "robot_ids": np.zeros((T, K), np.int64), "terrain_ids": np.zeros((T, K), np.int64),
