@@ -75,6 +75,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from systems.reward_weights import FOOT_CLEARANCE_HEIGHT, RewardWeights  # noqa: F401  (re-exported)
+
 ZERO_COMMAND_THRESHOLD = 1e-6
 """A command whose norm ||(v_x, v_y, omega_z)|| is below this is a zero (stand still) command."""
 
@@ -84,96 +86,10 @@ AIR_TIME_TARGET = 0.5
 REWARD_TERMS = (
     "lin_vel", "ang_vel", "orientation", "height", "undesired_motion", "joint_position", "joint_velocity",
     "joint_acceleration", "joint_torque", "action_smoothness", "action_smoothness_2", "foot_slip", "air_time",
-    "foot_clearance", "swing_height",
+    "foot_clearance", "swing_height", "lin_vel_error",
 )
 """The paper's 13 terms in the order of its reward table, then ours (foot_clearance, swing_height,
-weight 0 by default); also RewardWeights' field names."""
-
-FOOT_CLEARANCE_HEIGHT = 0.25
-"""Default swing-foot clearance target as a fraction of the nominal standing height (A1 0.3 m -> 7.5 cm)."""
-
-
-@dataclass(kw_only=True)
-class RewardWeights:
-    """Reward coefficients (the paper's table) and how they are applied."""
-
-    lin_vel: float = 3.0
-    """Base linear velocity tracking, kernel 1 - tanh(4 ||c_xy^des - v_xy||^2)."""
-    ang_vel: float = 1.5
-    """Base yaw-rate tracking, kernel 1 - tanh(2 (omega_z^des - omega_z)^2)."""
-    orientation: float = -5.0
-    """Base orientation, kernel tanh(R_B)^2 with R_B the tilt angle (rad) between base z and world z."""
-    height: float = -20.0
-    """Base height, kernel tanh((r_z - r_n)^2), r_z above the terrain under the base."""
-    undesired_motion: float = -0.5
-    """Undesired base motion, kernel v_z^2 + 0.25 (|omega_x| + |omega_y|)."""
-    joint_position: float = -0.2
-    """Joint position, kernel ||q - q^n||^2."""
-    joint_velocity: float = -3e-4
-    """Joint velocity, kernel ||qd||^2."""
-    joint_acceleration: float = -1e-7
-    """Joint acceleration, kernel ||(qd - qd_prev) / dt||^2."""
-    joint_torque: float = -3.5e-5
-    """Joint torque, kernel ||tau||^2."""
-    action_smoothness: float = -0.12
-    """First-order action smoothness, kernel ||q_des_t - q_des_{t-1}||^2."""
-    action_smoothness_2: float = -0.05
-    """Second-order action smoothness, kernel ||q_des_t - 2 q_des_{t-1} + q_des_{t-2}||^2."""
-    foot_slip: float = -0.25
-    """Foot slip, kernel sum_i c_f,i ||v_f,xy,i||."""
-    air_time: float = 6.0
-    """Air time, kernel {zero command: -sum_i T_swing,i; else sum_i first_contact_i (T_swing,i - 0.5)}.
-    The paper prints -6; with its own bracket that sign rewards lifting feet while standing, so the
-    sign is flipped to keep the intent (module docstring)."""
-    foot_clearance: float = 0.0
-    """Swing-foot clearance (ours, not the paper's; 0 = off), kernel sum_i max(1 - h_i / h_t, 0)^2 ||v_f,xy,i||,
-    h_i the foot's bottom above the terrain under it, h_t = foot_clearance_height x the
-    nominal standing height (module docstring). A penalty: use a negative weight."""
-    swing_height: float = 0.0
-    """Swing height (ours, not the paper's; 0 = off), paid at touchdown under a moving command, kernel
-    sum_i first_contact_i min(a_i / h_t, 1), a_i the swing's highest foot height, h_t as foot_clearance's
-    (module docstring). A reward: use a positive weight."""
-    foot_clearance_height: float = FOOT_CLEARANCE_HEIGHT
-    """Clearance target h_t of the foot_clearance and swing_height terms, a fraction of the nominal
-    standing height, in (0, 1)."""
-    termination: float = -0.2
-    """One-off penalty on the step that ends an episode early (self-collision or non-foot ground
-    contact); never scaled by dt."""
-    scale_by_dt: bool = True
-    """Multiply every per-step term by the control period dt (legged_gym / rsl_rl convention)."""
-    only_positive_rewards: bool = True
-    """Clip the per-step sum of the terms at 0 before adding the termination penalty (legged_gym);
-    see the module docstring for why."""
-    air_time_min_swing: float = 0.025
-    """Shortest loss of foot contact that counts as a swing for the air-time term, s, in [0, 1).
-    Shorter gaps are contact flicker (a foot tapping under action noise, or bouncing on the compliant
-    contact) and count as stance: without this, 85 % of the "swings" of a standing policy were 1-2
-    control ticks, each a -0.03 touchdown penalty. legged_gym filters the same way (contact OR the
-    previous step's contact, one 20 ms step); 0.025 s drops gaps of 1 and 2 ticks at 100 Hz. The price:
-    at 100 Hz a walking policy can hop a foot for two ticks and pay nothing, and ours do (every shipped
-    controller taps its feet 8-20 times a second for a median 20-30 ms, docs/training.md); 0 counts
-    every loss of contact."""
-
-    def __post_init__(self):
-        for f in dataclasses.fields(self):
-            v = getattr(self, f.name)
-            if f.name == "air_time_min_swing":
-                if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0 <= v < 1):
-                    raise ValueError(f"air_time_min_swing: must be a number of seconds in [0, 1), got {v!r}")
-                continue
-            if f.name == "foot_clearance_height":
-                if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0 < v < 1):
-                    raise ValueError(f"foot_clearance_height: must be a fraction of the nominal height in (0, 1), "
-                                     f"got {v!r}")
-                continue
-            if f.name in ("scale_by_dt", "only_positive_rewards"):
-                if not isinstance(v, (bool, np.bool_)):
-                    raise ValueError(f"{f.name}: must be a bool, got {v!r}")
-                continue
-            # bool is an int subclass; a True weight is a typo, not a coefficient.
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise ValueError(f"{f.name}: reward weight must be a finite number in (-inf, inf), got {v!r}")
-
+lin_vel_error, weight 0 by default); also RewardWeights' field names."""
 
 # Field name -> trailing shape (after the leading env dimension N).
 _SHAPES = {
@@ -281,6 +197,10 @@ def r_lin_vel(s: RewardInputs) -> np.ndarray:
     return 1.0 - np.tanh(4.0 * _sq(s.command[:, :2] - s.base_lin_vel[:, :2]))
 
 
+def r_lin_vel_error(s: RewardInputs) -> np.ndarray:
+    return _sq(s.command[:, :2] - s.base_lin_vel[:, :2])
+
+
 def r_ang_vel(s: RewardInputs) -> np.ndarray:
     return 1.0 - np.tanh(2.0 * np.square(s.command[:, 2] - s.base_ang_vel[:, 2]))
 
@@ -358,7 +278,7 @@ KERNELS = {
     "joint_velocity": r_joint_velocity, "joint_acceleration": r_joint_acceleration,
     "joint_torque": r_joint_torque, "action_smoothness": r_action_smoothness,
     "action_smoothness_2": r_action_smoothness_2, "foot_slip": r_foot_slip, "air_time": r_air_time,
-    "foot_clearance": r_foot_clearance, "swing_height": r_swing_height,
+    "foot_clearance": r_foot_clearance, "swing_height": r_swing_height, "lin_vel_error": r_lin_vel_error,
 }
 assert tuple(KERNELS) == REWARD_TERMS
 _CLEARANCE_TERMS = ("foot_clearance", "swing_height")
@@ -373,7 +293,7 @@ def compute_rewards(inputs: RewardInputs, weights: RewardWeights | None = None) 
                                               else kernel(inputs)) for name, kernel in KERNELS.items()}
 
 
-TRACKING_TERMS = ("lin_vel", "ang_vel")
+TRACKING_TERMS = ("lin_vel", "ang_vel", "lin_vel_error")
 """The terms a penalty curriculum leaves alone (training/curriculum/penalties.py)."""
 
 

@@ -87,6 +87,8 @@ EXPECTED_KERNELS = {
     # Env 0 moving: LF touches down after a swing 0.06 m high, 60 % of the 0.10 m target; env 1's
     # touchdown (0.2 m, above target) is under the zero command: nothing.
     "swing_height": [0.6, 0.0],
+    # The squared planar error of lin_vel's kernel, as it is: env 0 0.05, env 1 0.02.
+    "lin_vel_error": [0.05, 0.02],
 }
 
 
@@ -94,9 +96,9 @@ def test_terms_are_the_papers_in_table_order():
     assert REWARD_TERMS == tuple(EXPECTED_KERNELS)
     w = RewardWeights()
     assert [getattr(w, t) for t in REWARD_TERMS] == [
-        3.0, 1.5, -5.0, -20.0, -0.5, -0.2, -3e-4, -1e-7, -3.5e-5, -0.12, -0.05, -0.25, 6.0, 0.0, 0.0]
-    # The last two are ours, off by default: the paper's reward has 13 terms.
-    assert REWARD_TERMS[13:] == ("foot_clearance", "swing_height")
+        3.0, 1.5, -5.0, -20.0, -0.5, -0.2, -3e-4, -1e-7, -3.5e-5, -0.12, -0.05, -0.25, 6.0, 0.0, 0.0, 0.0]
+    # The last three are ours, off by default: the paper's reward has 13 terms.
+    assert REWARD_TERMS[13:] == ("foot_clearance", "swing_height", "lin_vel_error")
     assert w.termination == -0.2 and w.scale_by_dt is True
 
 
@@ -292,11 +294,12 @@ def test_penalty_scale_multiplies_all_but_the_tracking_terms():
     terms = {t: np.array([0.0]) for t in REWARD_TERMS}
     terms["lin_vel"], terms["ang_vel"] = np.array([0.03]), np.array([0.01])
     terms["foot_slip"], terms["air_time"] = np.array([-0.02]), np.array([-0.01])
+    terms["lin_vel_error"] = np.array([-0.004])  # ours, a tracking term: k_c leaves it alone
     w = RewardWeights(only_positive_rewards=False)
-    assert total_reward(terms, np.array([False]), w)[0] == pytest.approx(0.01)
-    assert total_reward(terms, np.array([False]), w, penalty_scale=0.5)[0] == pytest.approx(0.025)
+    assert total_reward(terms, np.array([False]), w)[0] == pytest.approx(0.006)
+    assert total_reward(terms, np.array([False]), w, penalty_scale=0.5)[0] == pytest.approx(0.021)
     # The termination penalty is an event, not a penalty term: never scaled.
-    assert total_reward(terms, np.array([True]), w, penalty_scale=0.5)[0] == pytest.approx(0.025 - 0.2)
+    assert total_reward(terms, np.array([True]), w, penalty_scale=0.5)[0] == pytest.approx(0.021 - 0.2)
     with pytest.raises(ValueError, match=r"penalty_scale: must be in \[0, 1\]"):
         total_reward(terms, np.array([False]), w, penalty_scale=1.5)
 
@@ -313,3 +316,19 @@ def test_penalty_curriculum_schedule():
     assert 0.89 < c.scale(811) < 0.91
     with pytest.raises(ValueError, match=r"penalty_curriculum.initial_penalty_scale: must be in \(0, 1\]"):
         PenaltyCurriculumConfig(initial_penalty_scale=0.0)
+
+
+def test_lin_vel_error_pulls_where_the_tanh_kernel_is_flat():
+    """The squared-error term (ours, off by default) is weight x dt x ||c_xy - v_xy||^2 (lin_vel's kernel
+    has gone flat at 0.8 and 1.2 m/s of error; this one keeps growing)."""
+    errors = np.array([0.05, 0.3, 0.8, 1.2])
+    s = _state(command=[[0.0, 0.0, 0.0]] * 4, base_lin_vel=np.c_[errors, np.zeros(4), np.zeros(4)],
+               **{k: np.repeat(np.asarray(getattr(_state(), k))[:1], 4, axis=0)
+                  for k in R._SHAPES if k not in ("command", "base_lin_vel")})
+    assert RewardWeights().lin_vel_error == 0.0
+    terms = compute_rewards(s, RewardWeights(lin_vel_error=-2.0))
+    np.testing.assert_allclose(terms["lin_vel_error"], -2.0 * DT * errors ** 2, rtol=1e-12)
+    assert np.all(terms["lin_vel"][2:] < 3.0 * DT * 0.1)
+    assert yaml_load_typed(schema=RewardWeights, data="lin_vel_error: -2.0\n") == RewardWeights(lin_vel_error=-2.0)
+    with pytest.raises(ValueError, match=r"lin_vel_error: reward weight must be a finite number"):
+        RewardWeights(lin_vel_error=True)

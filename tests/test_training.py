@@ -25,7 +25,7 @@ from systems.checkpoint import checkpoint_variant
 from systems.joint_pd_controller import JointPdController
 from systems.networks import make_networks
 from systems.reward import RewardSystem
-from systems.reward_terms import REWARD_TERMS, RewardWeights
+from systems.reward_terms import REWARD_TERMS, TRACKING_TERMS, RewardWeights
 from training.checkpoint_files import checkpoint_iterations, latest_checkpoint
 from training.config import (
     config_from_dict,
@@ -490,7 +490,7 @@ def test_worker_applies_the_penalty_scale_of_the_request():
     config = _tiny_config()
     request = dataclasses.replace(_request(config, steps=6), penalty_scale=0.4)
     result = RolloutWorker(WorkerSpec(config_to_dict(config), 0, 1, seed=2)).collect(request)
-    tracking = [REWARD_TERMS.index("lin_vel"), REWARD_TERMS.index("ang_vel")]
+    tracking = [REWARD_TERMS.index(t) for t in TRACKING_TERMS]
     others = [i for i in range(len(REWARD_TERMS)) if i not in tracking]
     expected = result.reward_terms[..., tracking].sum(-1) + 0.4 * result.reward_terms[..., others].sum(-1)
     terminated = result.dones & ~result.timeouts
