@@ -69,13 +69,12 @@ Conventions (all documented choices):
 """
 
 
-import dataclasses
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from systems.reward_weights import FOOT_CLEARANCE_HEIGHT, RewardWeights  # noqa: F401  (re-exported)
+from systems.reward_weights import FOOT_CLEARANCE_HEIGHT, RewardWeights  # also re-exported
 
 ZERO_COMMAND_THRESHOLD = 1e-6
 """A command whose norm ||(v_x, v_y, omega_z)|| is below this is a zero (stand still) command."""
