@@ -10,6 +10,12 @@
 # the tracking weight (moral_plus_1ms_desync_track) doubled that slope without changing where it goes
 # flat, and bought nothing. This term is the evaluations' own squared error: its slope 6 e grows with the
 # error (1.8 at 0.3, 3.6 at 0.6, 6 at 1.0), so it pulls hardest right after a jump.
+# Result (2026-12-24, session 36): 175 iterations (2.87 M samples, 1.09 h), not committed. No gain: the
+# rollouts' mean squared planar error stayed at 0.035-0.042 m^2/s^2 (20-iteration windows), and on the 20
+# probe segments (80 %, --seed 1) the mean of 125, 150, 175 scores v_x A1 0.124 / 0.094 / 0.077, ANYmal C
+# 0.147 / 0.088 / 0.075 (all / settled / offset; one fall) against the start's 0.121 / 0.089 / 0.072 and
+# 0.139 / 0.072 / 0.053, the unsettled part unchanged (docs/training.md, "Paying the evaluations' own
+# squared error").
 name: moral_plus_1ms_error
 env:
   variant: moral_plus
