@@ -66,6 +66,12 @@ Conventions (all documented choices):
   term does not count (``air_time_min_swing``) earn nothing, so the 20 ms
   taps our controllers move with do not pay; a weight equal to air_time's (6)
   makes a swing of full height worth more than its air-time cost at any length.
+- **Linear-velocity error** (ours; weight 0 = the paper's reward): ``||c_xy^des - v_xy||^2``,
+  the squared planar tracking error itself. lin_vel's ``1 - tanh(4 e^2)`` has a slope of 8 e
+  sech^2(4 e^2), which peaks near e = 0.36 m/s and is nearly 0 beyond 0.8, so it pays little for
+  closing a fresh command jump quickly; this term's slope 2 e grows with the error. Like the two
+  tracking terms it is left out of the penalty curriculum (TRACKING_TERMS). At -3 and -10 it did not
+  speed up the step response of our MorAL+ (docs/training.md).
 """
 
 
