@@ -198,12 +198,12 @@ def _sq(x: np.ndarray) -> np.ndarray:
     return np.sum(np.square(x), axis=-1)
 
 
-def r_lin_vel(s: RewardInputs) -> np.ndarray:
-    return 1.0 - np.tanh(4.0 * _sq(s.command[:, :2] - s.base_lin_vel[:, :2]))
-
-
 def r_lin_vel_error(s: RewardInputs) -> np.ndarray:
     return _sq(s.command[:, :2] - s.base_lin_vel[:, :2])
+
+
+def r_lin_vel(s: RewardInputs) -> np.ndarray:
+    return 1.0 - np.tanh(4.0 * r_lin_vel_error(s))
 
 
 def r_ang_vel(s: RewardInputs) -> np.ndarray:

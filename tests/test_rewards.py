@@ -322,8 +322,9 @@ def test_lin_vel_error_pulls_where_the_tanh_kernel_is_flat():
     """The squared-error term (ours, off by default) is weight x dt x ||c_xy - v_xy||^2 (lin_vel's kernel
     has gone flat at 0.8 and 1.2 m/s of error; this one keeps growing)."""
     errors = np.array([0.05, 0.3, 0.8, 1.2])
+    env0 = _state()
     s = _state(command=[[0.0, 0.0, 0.0]] * 4, base_lin_vel=np.c_[errors, np.zeros(4), np.zeros(4)],
-               **{k: np.repeat(np.asarray(getattr(_state(), k))[:1], 4, axis=0)
+               **{k: np.repeat(getattr(env0, k)[:1], 4, axis=0)
                   for k in R._SHAPES if k not in ("command", "base_lin_vel")})
     assert RewardWeights().lin_vel_error == 0.0
     terms = compute_rewards(s, RewardWeights(lin_vel_error=-2.0))
