@@ -9,7 +9,9 @@
 # probe segments (--seed 1; v_x RMSE all / settled) the mean of 75, 100, 125, 150 tracks worse than the shipped
 # mean at 80 % (A1 0.126 / 0.093 against 0.116 / 0.080, ANYmal C 0.140 / 0.078 against 0.137 / 0.063) and over the
 # full ranges no better (A1 0.176 / 0.138 against 0.168 / 0.117, ANYmal C 0.180 / 0.101 against 0.187 / 0.097);
-# docs/training.md, "The full ranges from the desync stage".
+# on 60 full-range ANYmal C segments (--seed 2) it falls in 3 against the shipped mean's 7. Its members are
+# every 25th model file (runner.keep_models_every, as the run kept them); docs/training.md, "The full ranges
+# from the desync stage".
 name: moral_plus_1ms_full
 env:
   variant: moral_plus
@@ -29,6 +31,7 @@ runner:
   init_curricula: true
   checkpoint_every: 5
   keep_checkpoints: 3
+  keep_models_every: 25
   iterations: 3000
   mean_probe_every: 20
 rewards:
