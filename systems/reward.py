@@ -85,7 +85,7 @@ class RewardSystem(LeafSystem):
     - ``joint_torques`` (12): torques applied over the step that just ended.
     - ``body_poses`` / ``body_spatial_velocities``: the plant's, for foot positions and slip.
     - ``contact_results``: the plant's ContactResults.
-    - ``reward_terms`` (16): weighted (and dt-scaled) terms in ``REWARD_TERMS`` order.
+    - ``reward_terms`` (17): weighted (and dt-scaled) terms in ``REWARD_TERMS`` order.
     - ``termination`` (1): 1.0 on self-collision or non-foot ground contact.
     - ``foot_contact`` (4): 1.0 for each foot (LEG_NAMES order) touching the ground.
     """

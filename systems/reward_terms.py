@@ -72,6 +72,13 @@ Conventions (all documented choices):
   closing a fresh command jump quickly; this term's slope 2 e grows with the error. Like the two
   tracking terms it is left out of the penalty curriculum (TRACKING_TERMS). At -3 and -10 it did not
   speed up the step response of our MorAL+ (docs/training.md).
+- **Fine linear-velocity tracking** (ours; weight 0 = the paper's reward):
+  ``exp(-||c_xy^des - v_xy||^2 / sigma^2)``, sigma = ``lin_vel_fine_sigma`` (0.1 m/s by default).
+  The other end of lin_vel_error: lin_vel's slope 8 e sech^2(4 e^2) is nearly 0 near e = 0 (0.56 per
+  m/s at 0.07, 2 % of the kernel lost), so a settled offset of a few cm/s costs the policy almost
+  nothing against the penalties; this kernel's slope (2 e / sigma^2) exp(-e^2 / sigma^2) is 8.6 per m/s
+  there at sigma 0.1 and vanishes within a jump (e > 3 sigma). A tracking term, left out of the penalty
+  curriculum (TRACKING_TERMS).
 """
 
 
@@ -91,10 +98,10 @@ AIR_TIME_TARGET = 0.5
 REWARD_TERMS = (
     "lin_vel", "ang_vel", "orientation", "height", "undesired_motion", "joint_position", "joint_velocity",
     "joint_acceleration", "joint_torque", "action_smoothness", "action_smoothness_2", "foot_slip", "air_time",
-    "foot_clearance", "swing_height", "lin_vel_error",
+    "foot_clearance", "swing_height", "lin_vel_error", "lin_vel_fine",
 )
 """The paper's 13 terms in the order of its reward table, then ours (foot_clearance, swing_height,
-lin_vel_error, weight 0 by default); also RewardWeights' field names."""
+lin_vel_error, lin_vel_fine, weight 0 by default); also RewardWeights' field names."""
 
 # Field name -> trailing shape (after the leading env dimension N).
 _SHAPES = {
@@ -206,6 +213,10 @@ def r_lin_vel(s: RewardInputs) -> np.ndarray:
     return 1.0 - np.tanh(4.0 * r_lin_vel_error(s))
 
 
+def r_lin_vel_fine(s: RewardInputs, sigma: float = 0.1) -> np.ndarray:
+    return np.exp(-r_lin_vel_error(s) / (sigma * sigma))
+
+
 def r_ang_vel(s: RewardInputs) -> np.ndarray:
     return 1.0 - np.tanh(2.0 * np.square(s.command[:, 2] - s.base_ang_vel[:, 2]))
 
@@ -284,6 +295,7 @@ KERNELS = {
     "joint_torque": r_joint_torque, "action_smoothness": r_action_smoothness,
     "action_smoothness_2": r_action_smoothness_2, "foot_slip": r_foot_slip, "air_time": r_air_time,
     "foot_clearance": r_foot_clearance, "swing_height": r_swing_height, "lin_vel_error": r_lin_vel_error,
+    "lin_vel_fine": r_lin_vel_fine,
 }
 assert tuple(KERNELS) == REWARD_TERMS
 _CLEARANCE_TERMS = ("foot_clearance", "swing_height")
@@ -294,11 +306,18 @@ def compute_rewards(inputs: RewardInputs, weights: RewardWeights | None = None) 
     """Every term, weighted (and times dt when weights.scale_by_dt), as (N,) arrays keyed by REWARD_TERMS."""
     w = RewardWeights() if weights is None else weights
     scale = inputs.dt if w.scale_by_dt else 1.0
-    return {name: getattr(w, name) * scale * (kernel(inputs, w.foot_clearance_height) if name in _CLEARANCE_TERMS
-                                              else kernel(inputs)) for name, kernel in KERNELS.items()}
+    return {name: getattr(w, name) * scale * _kernel(name, kernel, inputs, w) for name, kernel in KERNELS.items()}
 
 
-TRACKING_TERMS = ("lin_vel", "ang_vel", "lin_vel_error")
+def _kernel(name: str, kernel, inputs: RewardInputs, w: RewardWeights) -> np.ndarray:
+    if name in _CLEARANCE_TERMS:
+        return kernel(inputs, w.foot_clearance_height)
+    if name == "lin_vel_fine":
+        return kernel(inputs, w.lin_vel_fine_sigma)
+    return kernel(inputs)
+
+
+TRACKING_TERMS = ("lin_vel", "ang_vel", "lin_vel_error", "lin_vel_fine")
 """The terms a penalty curriculum leaves alone (training/curriculum/penalties.py)."""
 
 

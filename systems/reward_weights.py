@@ -58,6 +58,14 @@ class RewardWeights:
     squared error whose mean the evaluations' v_x and v_y RMSE take. lin_vel's kernel is flat beyond about
     0.8 m/s of error, this one pulls hardest right after a command jump (module docstring). A penalty: use
     a negative weight. A tracking term, so the penalty curriculum's k_c leaves it alone."""
+    lin_vel_fine: float = 0.0
+    """Fine linear-velocity tracking (ours, not the paper's; 0 = off), kernel exp(-||c_xy^des - v_xy||^2 /
+    sigma^2), sigma = lin_vel_fine_sigma: a narrow kernel beside lin_vel's, which is flat where a settled
+    offset lives (1 - tanh(4 e^2) pays 2 % less at e = 0.07 m/s than at 0; this one at sigma 0.1 pays 39 %
+    less; module docstring). A reward: use a positive weight. A tracking term, so the penalty curriculum's
+    k_c leaves it alone."""
+    lin_vel_fine_sigma: float = 0.1
+    """Width sigma of the lin_vel_fine kernel, m/s, in (0, 10]."""
     foot_clearance_height: float = FOOT_CLEARANCE_HEIGHT
     """Clearance target h_t of the foot_clearance and swing_height terms, a fraction of the nominal
     standing height, in (0, 1)."""
@@ -85,6 +93,10 @@ class RewardWeights:
             if f.name == "air_time_min_swing":
                 if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0 <= v < 1):
                     raise ValueError(f"air_time_min_swing: must be a number of seconds in [0, 1), got {v!r}")
+                continue
+            if f.name == "lin_vel_fine_sigma":
+                if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0 < v <= 10):
+                    raise ValueError(f"lin_vel_fine_sigma: must be a speed in m/s in (0, 10], got {v!r}")
                 continue
             if f.name == "foot_clearance_height":
                 if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0 < v < 1):

@@ -89,6 +89,8 @@ EXPECTED_KERNELS = {
     "swing_height": [0.6, 0.0],
     # The squared planar error of lin_vel's kernel, as it is: env 0 0.05, env 1 0.02.
     "lin_vel_error": [0.05, 0.02],
+    # The same errors through the fine kernel exp(-e^2 / 0.1^2).
+    "lin_vel_fine": [np.exp(-5.0), np.exp(-2.0)],
 }
 
 
@@ -96,9 +98,9 @@ def test_terms_are_the_papers_in_table_order():
     assert REWARD_TERMS == tuple(EXPECTED_KERNELS)
     w = RewardWeights()
     assert [getattr(w, t) for t in REWARD_TERMS] == [
-        3.0, 1.5, -5.0, -20.0, -0.5, -0.2, -3e-4, -1e-7, -3.5e-5, -0.12, -0.05, -0.25, 6.0, 0.0, 0.0, 0.0]
-    # The last three are ours, off by default: the paper's reward has 13 terms.
-    assert REWARD_TERMS[13:] == ("foot_clearance", "swing_height", "lin_vel_error")
+        3.0, 1.5, -5.0, -20.0, -0.5, -0.2, -3e-4, -1e-7, -3.5e-5, -0.12, -0.05, -0.25, 6.0, 0.0, 0.0, 0.0, 0.0]
+    # The last four are ours, off by default: the paper's reward has 13 terms.
+    assert REWARD_TERMS[13:] == ("foot_clearance", "swing_height", "lin_vel_error", "lin_vel_fine")
     assert w.termination == -0.2 and w.scale_by_dt is True
 
 
@@ -333,3 +335,27 @@ def test_lin_vel_error_pulls_where_the_tanh_kernel_is_flat():
     assert yaml_load_typed(schema=RewardWeights, data="lin_vel_error: -2.0\n") == RewardWeights(lin_vel_error=-2.0)
     with pytest.raises(ValueError, match=r"lin_vel_error: reward weight must be a finite number"):
         RewardWeights(lin_vel_error=True)
+
+
+def test_lin_vel_fine_pulls_where_the_tanh_kernel_is_flat():
+    """The fine tracking term (ours, off by default) is weight x dt x exp(-e^2 / sigma^2): between 0 and
+    0.07 m/s of error it loses a third of its value where lin_vel's kernel loses 2 %, and within a jump
+    (e >= 3 sigma) it is gone."""
+    errors = np.array([0.0, 0.07, 0.3, 0.8])
+    env0 = _state()
+    s = _state(command=[[0.0, 0.0, 0.0]] * 4, base_lin_vel=np.c_[np.zeros(4), errors, np.zeros(4)],
+               **{k: np.repeat(getattr(env0, k)[:1], 4, axis=0)
+                  for k in R._SHAPES if k not in ("command", "base_lin_vel")})
+    assert RewardWeights().lin_vel_fine == 0.0 and RewardWeights().lin_vel_fine_sigma == 0.1
+    terms = compute_rewards(s, RewardWeights(lin_vel_fine=1.5))
+    np.testing.assert_allclose(terms["lin_vel_fine"], 1.5 * DT * np.exp(-errors ** 2 / 0.01), rtol=1e-12)
+    assert 0.6 < terms["lin_vel_fine"][1] / terms["lin_vel_fine"][0] < 0.62
+    assert terms["lin_vel"][1] / terms["lin_vel"][0] > 0.98
+    assert terms["lin_vel_fine"][2] < 1e-3 * terms["lin_vel_fine"][0]
+    wide = compute_rewards(s, RewardWeights(lin_vel_fine=1.5, lin_vel_fine_sigma=0.3))["lin_vel_fine"]
+    np.testing.assert_allclose(wide, 1.5 * DT * np.exp(-errors ** 2 / 0.09), rtol=1e-12)
+    assert yaml_load_typed(schema=RewardWeights, data="lin_vel_fine: 1.5\nlin_vel_fine_sigma: 0.05\n") == \
+        RewardWeights(lin_vel_fine=1.5, lin_vel_fine_sigma=0.05)
+    for bad in (0.0, -0.1, 11.0, True, float("nan")):
+        with pytest.raises(ValueError, match=r"lin_vel_fine_sigma: must be a speed in m/s in \(0, 10\]"):
+            RewardWeights(lin_vel_fine_sigma=bad)

@@ -7,7 +7,7 @@ costs joint-position, smoothness, slip and air-time penalties before it earns
 any tracking reward. The ANYmal work this line of research builds on scales the
 cost terms by a factor k_c that starts small and grows towards 1 with the
 iteration, ``k_{i+1} = k_i ** exponent``; here every term except the tracking
-terms (lin_vel, ang_vel, and our lin_vel_error) is multiplied by k_c when the per-step total is formed
+terms (lin_vel, ang_vel, and our lin_vel_error and lin_vel_fine) is multiplied by k_c when the per-step total is formed
 (:func:`systems.reward_terms.total_reward`). The termination penalty is not scaled.
 
 ``initial_penalty_scale: 1.0`` (the default) is the paper: no curriculum. The
