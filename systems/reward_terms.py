@@ -87,7 +87,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from systems.reward_weights import FOOT_CLEARANCE_HEIGHT, RewardWeights  # also re-exported
+from systems.reward_weights import FOOT_CLEARANCE_HEIGHT, LIN_VEL_FINE_SIGMA, RewardWeights  # also re-exported
 
 ZERO_COMMAND_THRESHOLD = 1e-6
 """A command whose norm ||(v_x, v_y, omega_z)|| is below this is a zero (stand still) command."""
@@ -213,7 +213,7 @@ def r_lin_vel(s: RewardInputs) -> np.ndarray:
     return 1.0 - np.tanh(4.0 * r_lin_vel_error(s))
 
 
-def r_lin_vel_fine(s: RewardInputs, sigma: float = 0.1) -> np.ndarray:
+def r_lin_vel_fine(s: RewardInputs, sigma: float = LIN_VEL_FINE_SIGMA) -> np.ndarray:
     return np.exp(-r_lin_vel_error(s) / (sigma * sigma))
 
 
@@ -298,23 +298,20 @@ KERNELS = {
     "lin_vel_fine": r_lin_vel_fine,
 }
 assert tuple(KERNELS) == REWARD_TERMS
-_CLEARANCE_TERMS = ("foot_clearance", "swing_height")
-"""The kernels parametrised by RewardWeights.foot_clearance_height."""
+_KERNEL_PARAMETERS = {
+    "foot_clearance": "foot_clearance_height", "swing_height": "foot_clearance_height",
+    "lin_vel_fine": "lin_vel_fine_sigma",
+}
+"""The kernels that take a parameter, and the RewardWeights field it comes from (their second argument)."""
 
 
 def compute_rewards(inputs: RewardInputs, weights: RewardWeights | None = None) -> dict[str, np.ndarray]:
     """Every term, weighted (and times dt when weights.scale_by_dt), as (N,) arrays keyed by REWARD_TERMS."""
     w = RewardWeights() if weights is None else weights
     scale = inputs.dt if w.scale_by_dt else 1.0
-    return {name: getattr(w, name) * scale * _kernel(name, kernel, inputs, w) for name, kernel in KERNELS.items()}
-
-
-def _kernel(name: str, kernel, inputs: RewardInputs, w: RewardWeights) -> np.ndarray:
-    if name in _CLEARANCE_TERMS:
-        return kernel(inputs, w.foot_clearance_height)
-    if name == "lin_vel_fine":
-        return kernel(inputs, w.lin_vel_fine_sigma)
-    return kernel(inputs)
+    return {name: getattr(w, name) * scale * (kernel(inputs, getattr(w, _KERNEL_PARAMETERS[name]))
+                                              if name in _KERNEL_PARAMETERS else kernel(inputs))
+            for name, kernel in KERNELS.items()}
 
 
 TRACKING_TERMS = ("lin_vel", "ang_vel", "lin_vel_error", "lin_vel_fine")

@@ -12,6 +12,9 @@ import numpy as np
 FOOT_CLEARANCE_HEIGHT = 0.25
 """Default swing-foot clearance target as a fraction of the nominal standing height (A1 0.3 m -> 7.5 cm)."""
 
+LIN_VEL_FINE_SIGMA = 0.1
+"""Default width sigma of the lin_vel_fine kernel, m/s."""
+
 
 @dataclass(kw_only=True)
 class RewardWeights:
@@ -64,7 +67,7 @@ class RewardWeights:
     offset lives (1 - tanh(4 e^2) pays 2 % less at e = 0.07 m/s than at 0; this one at sigma 0.1 pays 39 %
     less; module docstring). A reward: use a positive weight. A tracking term, so the penalty curriculum's
     k_c leaves it alone."""
-    lin_vel_fine_sigma: float = 0.1
+    lin_vel_fine_sigma: float = LIN_VEL_FINE_SIGMA
     """Width sigma of the lin_vel_fine kernel, m/s, in (0, 10]."""
     foot_clearance_height: float = FOOT_CLEARANCE_HEIGHT
     """Clearance target h_t of the foot_clearance and swing_height terms, a fraction of the nominal

@@ -320,14 +320,21 @@ def test_penalty_curriculum_schedule():
         PenaltyCurriculumConfig(initial_penalty_scale=0.0)
 
 
+def _moving_at(base_lin_vel):
+    """len(base_lin_vel) copies of _state()'s env 0 under the zero command, each moving at its row of
+    base_lin_vel: the planar error is that row's (v_x, v_y)."""
+    n = len(base_lin_vel)
+    env0 = _state()
+    return _state(command=[[0.0, 0.0, 0.0]] * n, base_lin_vel=base_lin_vel,
+                  **{k: np.repeat(getattr(env0, k)[:1], n, axis=0)
+                     for k in R._SHAPES if k not in ("command", "base_lin_vel")})
+
+
 def test_lin_vel_error_pulls_where_the_tanh_kernel_is_flat():
     """The squared-error term (ours, off by default) is weight x dt x ||c_xy - v_xy||^2 (lin_vel's kernel
     has gone flat at 0.8 and 1.2 m/s of error; this one keeps growing)."""
     errors = np.array([0.05, 0.3, 0.8, 1.2])
-    env0 = _state()
-    s = _state(command=[[0.0, 0.0, 0.0]] * 4, base_lin_vel=np.c_[errors, np.zeros(4), np.zeros(4)],
-               **{k: np.repeat(getattr(env0, k)[:1], 4, axis=0)
-                  for k in R._SHAPES if k not in ("command", "base_lin_vel")})
+    s = _moving_at(np.c_[errors, np.zeros(4), np.zeros(4)])
     assert RewardWeights().lin_vel_error == 0.0
     terms = compute_rewards(s, RewardWeights(lin_vel_error=-2.0))
     np.testing.assert_allclose(terms["lin_vel_error"], -2.0 * DT * errors ** 2, rtol=1e-12)
@@ -342,10 +349,7 @@ def test_lin_vel_fine_pulls_where_the_tanh_kernel_is_flat():
     0.07 m/s of error it loses a third of its value where lin_vel's kernel loses 2 %, and within a jump
     (e >= 3 sigma) it is gone."""
     errors = np.array([0.0, 0.07, 0.3, 0.8])
-    env0 = _state()
-    s = _state(command=[[0.0, 0.0, 0.0]] * 4, base_lin_vel=np.c_[np.zeros(4), errors, np.zeros(4)],
-               **{k: np.repeat(getattr(env0, k)[:1], 4, axis=0)
-                  for k in R._SHAPES if k not in ("command", "base_lin_vel")})
+    s = _moving_at(np.c_[np.zeros(4), errors, np.zeros(4)])
     assert RewardWeights().lin_vel_fine == 0.0 and RewardWeights().lin_vel_fine_sigma == 0.1
     terms = compute_rewards(s, RewardWeights(lin_vel_fine=1.5))
     np.testing.assert_allclose(terms["lin_vel_fine"], 1.5 * DT * np.exp(-errors ** 2 / 0.01), rtol=1e-12)
